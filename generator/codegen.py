@@ -1,0 +1,190 @@
+"""Turns derivations into C++ source text: one joint CSE per function, rendered by Jinja2.
+
+`generate()` is a pure function from models to {relative path: text}; only __main__ writes files.
+"""
+from __future__ import annotations
+
+import importlib
+import logging
+import pkgutil
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import jinja2
+import sympy as sp
+
+from generator import kane
+from generator.model import MATRIX3, SCALAR, VECTOR3, Model
+from generator.printer import ScalarPrinter
+
+log = logging.getLogger("generator")
+TEMPLATES = Path(__file__).resolve().parent.parent / "templates"
+HEADER_DIR = "include/backsub/generated"
+_CPP_TYPES = {SCALAR: "Scalar", VECTOR3: "Vec3<Scalar>", MATRIX3: "Mat3<Scalar>"}
+_CPP_ZERO = {SCALAR: "Scalar(0)", VECTOR3: "Vec3<Scalar>::Zero()", MATRIX3: "Mat3<Scalar>::Zero()"}
+
+
+def class_name(type_name: str) -> str:
+    return "".join(part.capitalize() for part in type_name.split("_"))
+
+
+@dataclass
+class Argument:
+    cpp_type: str
+    name: str
+    symbols: list
+
+    def declaration(self, used: set) -> str:
+        referenced = any(s in used for s in self.symbols)
+        return f"{self.cpp_type} {self.name}" if referenced else f"{self.cpp_type} /*{self.name}*/"
+
+
+@dataclass
+class Function:
+    name: str
+    doc: str
+    signature: str
+    body: list = field(default_factory=list)
+    ops: int = 0
+    temporaries: int = 0
+
+
+def load_models() -> list[Model]:
+    """Every model module under generator/models, the hub first, then by (order, type name)."""
+    import generator.models as package
+    models = []
+    for info in sorted(pkgutil.iter_modules(package.__path__), key=lambda i: i.name):
+        module = importlib.import_module(f"generator.models.{info.name}")
+        model = module.build()
+        model.source = f"generator/models/{info.name}.py"
+        models.append(model)
+    return sorted(models, key=lambda m: (not m.is_hub, m.order, m.type_name))
+
+
+def _symbol_names(model: Model) -> dict:
+    names = {}
+    for p in model.params:
+        if p.shape == SCALAR:
+            names[p.value] = f"p.{p.name}"
+        elif p.shape == VECTOR3:
+            for i in range(3):
+                names[p.value[i]] = f"p.{p.name}({i})"
+        else:
+            for i in range(3):
+                for j in range(3):
+                    names.setdefault(p.value[i, j], f"p.{p.name}({i}, {j})")
+    for i, c in enumerate(model.coordinates):
+        names[c.q] = f"q({i})"
+        names[c.u] = f"qDot({i})"
+    for i in range(3):
+        names[kane.OMEGA[i]] = f"omega_BN_B({i})"
+        names[kane.V_B[i]] = f"v_BN_B({i})"
+    return names
+
+
+def _arguments(model: Model) -> dict:
+    q = [c.q for c in model.coordinates]
+    u = [c.u for c in model.coordinates]
+    return {
+        "p": Argument("const Params&", "p", [s for p in model.params for s in sp.Matrix([p.value])]),
+        "q": Argument("const Coords&", "q", q),
+        "qDot": Argument("const Coords&", "qDot", u),
+        "v_BN_B": Argument("const Vec3<Scalar>&", "v_BN_B", list(kane.V_B)),
+        "omega_BN_B": Argument("const Vec3<Scalar>&", "omega_BN_B", list(kane.OMEGA)),
+    }
+
+
+def _entries(name: str, matrix: sp.Matrix, symmetric: bool):
+    """(C++ lvalue, expression, mirror lvalue or None) for each entry to compute."""
+    rows, cols = matrix.shape
+    for i in range(rows):
+        for j in range(cols):
+            if symmetric and j < i:
+                continue
+            if rows * cols == 1 and name in ("mass", "kineticEnergy", "potentialEnergy"):
+                lhs = f"out->{name}"
+            elif cols == 1:
+                lhs = f"out->{name}({i})"
+            else:
+                lhs = f"out->{name}({i}, {j})"
+            mirror = f"out->{name}({j}, {i})" if symmetric and i != j else None
+            yield lhs, matrix[i, j], mirror
+
+
+def _emit(name, doc, outputs, symmetric, args, arg_order, printer, out_type):
+    """One function: joint CSE of every output, then assignments in declaration order."""
+    started = time.perf_counter()
+    entries = [e for out_name, matrix in outputs.items()
+               for e in _entries(out_name, matrix, out_name in symmetric)]
+    nonzero = [expr for _, expr, _ in entries if expr != 0]
+    replacements, reduced = sp.cse(nonzero, symbols=sp.numbered_symbols("tmp"), order="canonical")
+    used = set().union(*(e.free_symbols for e in nonzero)) if nonzero else set()
+    fn = Function(name, doc, ", ".join(
+        [args[a].declaration(used) for a in arg_order] + [f"{out_type}* out"]))
+    for sym, expr in replacements:
+        fn.body.append(f"const Scalar {sym} = {printer.doprint(expr)};")
+    reduced_iter = iter(reduced)
+    mirrors = []
+    for lhs, expr, mirror in entries:
+        value = printer.doprint(next(reduced_iter)) if expr != 0 else "Scalar(0)"
+        fn.body.append(f"{lhs} = {value};")
+        if mirror:
+            mirrors.append(f"{mirror} = {lhs};")
+    fn.body.extend(mirrors)
+    fn.ops = int(sum(sp.count_ops(e) for _, e in replacements) + sum(sp.count_ops(e) for e in reduced))
+    fn.temporaries = len(replacements)
+    log.info("  %-28s %-18s ops %5d  temporaries %4d  (%.2f s)", "", name, fn.ops,
+             fn.temporaries, time.perf_counter() - started)
+    return fn
+
+
+def _render_model(env, model: Model, derivation: kane.Derivation) -> str:
+    printer = ScalarPrinter(_symbol_names(model))
+    args = _arguments(model)
+    n = len(model.coordinates)
+    functions = [
+        _emit("kaneTerms",
+              "Kane's equations of this effector's bodies: M x = f with x = [rDDot_BN_B; "
+              "omegaDot_BN_B; qDDot]; gravity excluded (it shifts rDDot uniformly).",
+              derivation.kane_terms, {"M_hh", "M_qq"}, args, ["p", "q", "qDot", "omega_BN_B"],
+              printer, f"KaneTerms<Scalar, {n}>"),
+        _emit("massProperties", "Mass, first moment and inertia about B with their B-frame rates.",
+              derivation.mass_properties, {"I_B", "IPrime_B"}, args, ["p", "q", "qDot"],
+              printer, "MassProperties<Scalar>"),
+        _emit("energyMomentum",
+              "Kinetic and potential energy, linear momentum and angular momentum about B.",
+              derivation.energy_momentum, set(), args, ["p", "q", "qDot", "v_BN_B", "omega_BN_B"],
+              printer, "EnergyMomentum<Scalar>"),
+    ]
+    params = [{"name": p.name, "type": _CPP_TYPES[p.shape], "zero": _CPP_ZERO[p.shape],
+               "rule": p.rule, "doc": p.doc} for p in model.params]
+    return env.get_template("effector.h.j2").render(
+        model=model, class_name=class_name(model.type_name), num_coords=n, params=params,
+        coordinates=model.coordinates, functions=functions)
+
+
+def environment() -> jinja2.Environment:
+    return jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
+                              undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
+                              trim_blocks=True, lstrip_blocks=True)
+
+
+def generate(models: list[Model] | None = None) -> dict[str, str]:
+    """Pure function: models -> {path relative to generated/: file text}."""
+    models = load_models() if models is None else models
+    env = environment()
+    files = {}
+    for model in models:
+        started = time.perf_counter()
+        derivation = kane.derive(model)
+        log.info("%-28s derived in %.2f s", model.type_name, time.perf_counter() - started)
+        files[f"{HEADER_DIR}/{model.type_name}.h"] = _render_model(env, model, derivation)
+    hub = [m for m in models if m.is_hub]
+    effectors = [m for m in models if not m.is_hub]
+    if len(hub) != 1:
+        raise ValueError(f"exactly one hub model is required, found {len(hub)}")
+    files[f"{HEADER_DIR}/common.h"] = env.get_template("common.h.j2").render()
+    files[f"{HEADER_DIR}/registry.h"] = env.get_template("registry.h.j2").render(
+        hub=hub[0], effectors=effectors, class_name=class_name)
+    return dict(sorted(files.items()))

@@ -1,0 +1,109 @@
+"""The shared Kane's-method engine: from a Model to symbolic equations, mass properties, energy.
+
+Speeds are u = [v_BN_B; omega_BN_B; qDot] (inertial velocity of B and angular velocity of B, B
+components, then the effector's rates). For each body with partial velocities V = dv/du and
+partial angular velocities W = domega/du, the inertial accelerations are a = V x + a0 and
+alpha = W x + alpha0 with x = du/dt (rDDot_BN_B, omegaDot_BN_B, qDDot). Kane's equations
+F_r + F*_r = 0 then give M x = f with
+    M = sum m V^T V + W^T I W          (symmetric by construction)
+    f = F - sum m V^T a0 + W^T (I alpha0 + omega x I omega).
+No equation is solved symbolically: M and f are kept, and the coordinate block is factored
+numerically in the generated code.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from generator.model import Model
+
+OMEGA = sp.Matrix([sp.Symbol(f"omega_BN_B_{i}") for i in range(3)])
+V_B = sp.Matrix([sp.Symbol(f"v_BN_B_{i}") for i in range(3)])
+
+
+def tilde(v: sp.Matrix) -> sp.Matrix:
+    """Cross-product matrix: tilde(a) * b = a x b."""
+    return sp.Matrix([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+
+
+@dataclass
+class Derivation:
+    model: Model
+    kane_terms: dict          # name -> sympy Matrix
+    mass_properties: dict
+    energy_momentum: dict
+
+
+def _rate(expr: sp.Matrix, q: list, u: list) -> sp.Matrix:
+    """Time derivative seen from B of an expression in coordinates q with rates u."""
+    if not q:
+        return sp.zeros(*expr.shape)
+    return sum((sp.diff(expr, qi) * ui for qi, ui in zip(q, u)), sp.zeros(*expr.shape))
+
+
+def derive(model: Model) -> Derivation:
+    q = [c.q for c in model.coordinates]
+    u = [c.u for c in model.coordinates]
+    n = len(q)
+    size = 6 + n
+    M = sp.zeros(size, size)
+    f = sp.zeros(size, 1)
+    mass = sp.Integer(0)
+    first_moment = sp.zeros(3, 1)
+    inertia_B = sp.zeros(3, 3)
+    kinetic = sp.Integer(0)
+    momentum = sp.zeros(3, 1)
+    angular_momentum = sp.zeros(3, 1)
+
+    for body in model.bodies:
+        r = body.r_B
+        r_prime = _rate(r, q, u)
+        J = r.jacobian(q) if n else sp.zeros(3, 0)
+        V = sp.Matrix.hstack(sp.eye(3), -tilde(r), J)
+        a0 = _rate(r_prime, q, u) + 2 * OMEGA.cross(r_prime) + OMEGA.cross(OMEGA.cross(r))
+
+        omega_rel = body.omega_FB_B
+        Wq = omega_rel.jacobian(u) if n else sp.zeros(3, 0)
+        W = sp.Matrix.hstack(sp.zeros(3, 3), sp.eye(3), Wq)
+        omega_body = OMEGA + omega_rel
+        alpha0 = _rate(omega_rel, q, u) + OMEGA.cross(omega_rel)
+        I_c = body.dcm_FB.T * body.inertia_F * body.dcm_FB  # about the body's center, B components
+
+        m = body.mass
+        I_omega = I_c * omega_body
+        M += m * V.T * V + W.T * I_c * W
+        f += -m * V.T * a0 - W.T * (I_c * alpha0 + omega_body.cross(I_omega))
+
+        mass += m
+        first_moment += m * r
+        inertia_B += I_c + m * ((r.T * r)[0, 0] * sp.eye(3) - r * r.T)
+        v = V_B + r_prime + OMEGA.cross(r)
+        kinetic += m * (v.T * v)[0, 0] / 2 + (omega_body.T * I_omega)[0, 0] / 2
+        momentum += m * v
+        angular_momentum += m * r.cross(v) + I_omega
+
+    for i, c in enumerate(model.coordinates):
+        f[6 + i] += -sp.diff(model.potential, c.q) + model.nonconservative.get(c.name, 0)
+
+    kane_terms = {
+        "M_hh": M[:6, :6],
+        "M_qh": M[6:, :6],
+        "M_qq": M[6:, 6:],
+        "f_h": f[:6, :],
+        "f_q": f[6:, :],
+    }
+    mass_properties = {
+        "mass": sp.Matrix([mass]),
+        "firstMoment_B": first_moment,
+        "firstMomentPrime_B": _rate(first_moment, q, u),
+        "I_B": inertia_B,
+        "IPrime_B": _rate(inertia_B, q, u),
+    }
+    energy_momentum = {
+        "kineticEnergy": sp.Matrix([kinetic]),
+        "potentialEnergy": sp.Matrix([model.potential]),
+        "linearMomentum_B": momentum,
+        "angularMomentum_B": angular_momentum,
+    }
+    return Derivation(model, kane_terms, mass_properties, energy_momentum)

@@ -1,0 +1,139 @@
+"""Declarative effector models: parameters, coordinates, bodies and internal forces.
+
+A model file builds one `Model` and declares what the effector *is*; it never states an equation
+of motion. Everything is expressed in hub (B) components. The Kane engine derives the rest.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+SCALAR, VECTOR3, MATRIX3 = "scalar", "vector3", "matrix3"
+# Validation rules understood by the runtime's scenario loader (see ParamRule in common.h).
+ANY, POSITIVE, NONNEGATIVE, UNIT_VECTOR, ROTATION, INERTIA = (
+    "kAny", "kPositive", "kNonNegative", "kUnitVector", "kRotation", "kInertia")
+
+
+@dataclass
+class Param:
+    name: str
+    shape: str
+    rule: str
+    doc: str
+    value: object  # sympy Symbol, 3x1 or 3x3 Matrix of Symbols
+
+
+@dataclass
+class Coordinate:
+    name: str
+    q: sp.Symbol      # the coordinate
+    u: sp.Symbol      # its rate (generalized speed)
+    doc: str
+
+
+@dataclass
+class Body:
+    name: str
+    mass: sp.Expr
+    r_B: sp.Matrix           # center of mass relative to B, B components
+    dcm_FB: sp.Matrix        # body frame F from B (identity for a particle)
+    omega_FB_B: sp.Matrix    # angular velocity of F relative to B, B components, linear in rates
+    inertia_F: sp.Matrix     # inertia about the center of mass, F components (zero for a particle)
+
+
+def _elementary_rotation(axis: int, angle: sp.Expr) -> sp.Matrix:
+    """dcm of a frame rotated by `angle` about its parent's axis `axis` (1, 2 or 3)."""
+    c, s = sp.cos(angle), sp.sin(angle)
+    if axis == 1:
+        return sp.Matrix([[1, 0, 0], [0, c, s], [0, -s, c]])
+    if axis == 2:
+        return sp.Matrix([[c, 0, -s], [0, 1, 0], [s, 0, c]])
+    if axis == 3:
+        return sp.Matrix([[c, s, 0], [-s, c, 0], [0, 0, 1]])
+    raise ValueError(f"rotation axis must be 1, 2 or 3, not {axis}")
+
+
+@dataclass
+class Frame:
+    """A frame F known by dcm_FB and its angular velocity relative to B (B components)."""
+    dcm_FB: sp.Matrix
+    omega_FB_B: sp.Matrix
+    model: "Model" = field(repr=False)
+
+    def rotated(self, axis: int, angle: sp.Expr) -> "Frame":
+        """The frame reached by rotating this one by `angle` (a coordinate) about its own axis."""
+        axis_B = self.axis_B(axis)
+        angle_rate = sum((sp.diff(angle, c.q) * c.u for c in self.model.coordinates), sp.Integer(0))
+        return Frame(_elementary_rotation(axis, angle) * self.dcm_FB,
+                     self.omega_FB_B + angle_rate * axis_B, self.model)
+
+    def axis_B(self, axis: int) -> sp.Matrix:
+        """Unit vector `axis` (1, 2 or 3) of this frame in B components."""
+        return self.dcm_FB[axis - 1, :].T
+
+
+class Model:
+    def __init__(self, type_name: str, list_name: str, doc: str, order: int = 100, hub: bool = False):
+        self.type_name = type_name
+        self.list_name = list_name
+        self.doc = doc
+        self.order = order
+        self.is_hub = hub
+        self.params: list[Param] = []
+        self.coordinates: list[Coordinate] = []
+        self.bodies: list[Body] = []
+        self.potential = sp.Integer(0)
+        self.nonconservative: dict[str, sp.Expr] = {}
+
+    # --- parameters -------------------------------------------------------------------------
+    def _add(self, name, shape, rule, doc, value):
+        if any(p.name == name for p in self.params):
+            raise ValueError(f"{self.type_name}: parameter {name} declared twice")
+        self.params.append(Param(name, shape, rule, doc, value))
+        return value
+
+    def scalar(self, name: str, rule: str = ANY, doc: str = ""):
+        return self._add(name, SCALAR, rule, doc, sp.Symbol(f"p_{name}"))
+
+    def vector3(self, name: str, rule: str = ANY, doc: str = ""):
+        return self._add(name, VECTOR3, rule, doc,
+                         sp.Matrix([sp.Symbol(f"p_{name}_{i}") for i in range(3)]))
+
+    def matrix3(self, name: str, rule: str = ANY, doc: str = ""):
+        symmetric = rule == INERTIA
+        def entry(i, j):
+            if symmetric and j < i:
+                i, j = j, i
+            return sp.Symbol(f"p_{name}_{i}{j}")
+        return self._add(name, MATRIX3, rule, doc, sp.Matrix(3, 3, lambda i, j: entry(i, j)))
+
+    # --- coordinates and bodies ---------------------------------------------------------------
+    def coordinate(self, name: str, doc: str = "") -> Coordinate:
+        c = Coordinate(name, sp.Symbol(f"q_{name}"), sp.Symbol(f"u_{name}"), doc)
+        self.coordinates.append(c)
+        return c
+
+    def hub_frame(self) -> Frame:
+        return Frame(sp.eye(3), sp.zeros(3, 1), self)
+
+    def fixed_frame(self, dcm_FB: sp.Matrix) -> Frame:
+        return Frame(sp.Matrix(dcm_FB), sp.zeros(3, 1), self)
+
+    def rigid_body(self, name: str, mass, inertia_F: sp.Matrix, frame: Frame, r_B: sp.Matrix):
+        self.bodies.append(Body(name, mass, sp.Matrix(r_B), frame.dcm_FB, frame.omega_FB_B,
+                                sp.Matrix(inertia_F)))
+
+    def particle(self, name: str, mass, r_B: sp.Matrix):
+        self.bodies.append(Body(name, mass, sp.Matrix(r_B), sp.eye(3), sp.zeros(3, 1),
+                                sp.zeros(3, 3)))
+
+    # --- internal loads -----------------------------------------------------------------------
+    def add_potential(self, energy: sp.Expr):
+        """Potential energy of internal springs; its negative gradient loads the coordinates."""
+        self.potential += energy
+
+    def add_generalized_force(self, coordinate: Coordinate, force: sp.Expr):
+        """A nonconservative internal load (damper, motor) on one coordinate."""
+        self.nonconservative[coordinate.name] = self.nonconservative.get(
+            coordinate.name, sp.Integer(0)) + force

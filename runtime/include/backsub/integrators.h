@@ -1,0 +1,42 @@
+#pragma once
+// Integrators on the flat state vector of a Spacecraft. MRP shadow-set switch after each full step.
+
+#include <Eigen/Core>
+#include <functional>
+
+#include <backsub/spacecraft.h>
+
+namespace backsub {
+
+struct IntegratorSettings {
+  enum class Kind { kRK4, kRKF45 } kind = Kind::kRK4;
+  double dt = 0.001;        // RK4 step; for RKF45 the output interval
+  double relTol = 1e-10;    // RKF45 only
+  double absTol = 1e-12;    // RKF45 only
+};
+
+// Called at t = 0 and at every output time with the state there. Return false to stop early.
+using OutputCallback = std::function<bool(double t, const Eigen::VectorXd& x)>;
+
+struct IntegrationStats {
+  long steps = 0;           // accepted steps
+  long rejectedSteps = 0;   // RKF45 only
+  long derivativeCalls = 0;
+};
+
+// Integrates from t = 0 to `duration`; output every `outputEvery`-th step for RK4 (and at the end),
+// every dt for RKF45 (never stepping past an output time).
+IntegrationStats integrate(const Spacecraft& sc, Method method, const IntegratorSettings& settings,
+                           double duration, int outputEvery, Eigen::VectorXd* x,
+                           const OutputCallback& output);
+
+// One RK4 step of size h in place (with the shadow-set switch). Allocation-free given workspace.
+struct RK4Workspace {
+  Eigen::VectorXd k1, k2, k3, k4, tmp;
+};
+void rk4Step(const Spacecraft& sc, Method method, double h, Eigen::VectorXd* x, RK4Workspace* ws);
+
+// s <- -s / (s^T s) when |s| > 1 on the MRP at x[6..9), and nothing else.
+void switchMrpShadowSet(Eigen::VectorXd* x);
+
+}  // namespace backsub

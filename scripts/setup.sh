@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages backsub needs, if any are missing. Sourced by run.sh and test.sh.
+set -euo pipefail
+
+BACKSUB_PACKAGES=(cmake g++ make libeigen3-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
+  python3 python3-sympy python3-jinja2 python3-numpy python3-pytest python3-matplotlib)
+
+missing=()
+for pkg in "${BACKSUB_PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+  if [ "$(id -u)" -eq 0 ]; then
+    echo "backsub setup: installing ${missing[*]}" >&2
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  elif command -v sudo >/dev/null 2>&1; then
+    echo "backsub setup: installing ${missing[*]} with sudo" >&2
+    sudo apt-get update -qq
+    sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  else
+    echo "backsub setup: missing Debian packages: ${missing[*]}" >&2
+    echo "backsub setup: run as root: apt-get install ${missing[*]}" >&2
+    exit 1
+  fi
+fi
+
+# The generator and the Python tests need sympy and jinja2, which Debian's /usr/bin/python3 has;
+# a python3 earlier on PATH (pyenv, venv) often does not.
+BACKSUB_PYTHON=""
+for candidate in /usr/bin/python3 python3; do
+  if command -v "$candidate" >/dev/null 2>&1 && "$candidate" -c "import sympy, jinja2" 2>/dev/null; then
+    BACKSUB_PYTHON=$(command -v "$candidate")
+    break
+  fi
+done
+if [ -z "$BACKSUB_PYTHON" ]; then
+  echo "backsub setup: no Python interpreter imports sympy and jinja2 (tried /usr/bin/python3, python3)" >&2
+  exit 1
+fi
+export BACKSUB_PYTHON

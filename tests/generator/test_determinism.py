@@ -1,0 +1,38 @@
+"""Generation must not depend on Python's hash seed (the entry point pins it; this proves it
+would not need to) and must stay well under a minute."""
+import hashlib
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+DIGEST = ("import hashlib, generator; files = generator.generate(); "
+          "print(hashlib.sha256(repr(sorted(files.items())).encode()).hexdigest())")
+
+
+def _digest(seed: str) -> str:
+    env = {"PYTHONHASHSEED": seed, "PATH": "/usr/bin:/bin"}
+    out = subprocess.run([sys.executable, "-c", DIGEST], cwd=ROOT, env=env, check=True,
+                         capture_output=True, text=True)
+    return out.stdout.strip()
+
+
+def test_output_identical_under_two_hash_seeds():
+    started = time.perf_counter()
+    first = _digest("1")
+    elapsed = time.perf_counter() - started
+    assert first == _digest("12345")
+    assert elapsed < 60, f"generation took {elapsed:.1f} s"
+
+
+def test_drift_check_reports_a_diff(tmp_path):
+    # A committed file that differs from what the generator makes must fail the check with a diff.
+    import shutil
+    shutil.copytree(ROOT / "generated" / "include", tmp_path / "include")
+    victim = tmp_path / "include" / "backsub" / "generated" / "registry.h"
+    victim.write_text(victim.read_text().replace("EffectorTypeList", "EffectorTypeLizt", 1))
+    out = subprocess.run([sys.executable, "-m", "generator", "--check", "--quiet", "--out",
+                          str(tmp_path)], cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 1
+    assert "EffectorTypeLizt" in out.stdout and "regenerate with" in out.stdout
