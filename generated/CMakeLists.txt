@@ -6,6 +6,7 @@ target_include_directories(backsub_generated INTERFACE
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(backsub_generated INTERFACE Eigen3::Eigen)
 target_compile_features(backsub_generated INTERFACE cxx_std_17)
+set_target_properties(backsub_generated PROPERTIES EXPORT_NAME generated)
 
 if(BACKSUB_PYTHON)
   add_custom_target(regenerate

@@ -36,3 +36,15 @@ def test_drift_check_reports_a_diff(tmp_path):
                           str(tmp_path)], cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 1
     assert "EffectorTypeLizt" in out.stdout and "regenerate with" in out.stdout
+
+
+def test_regenerating_into_a_temporary_folder_reproduces_generated(tmp_path):
+    subprocess.run([sys.executable, "-m", "generator", "--quiet", "--out", str(tmp_path)],
+                   cwd=ROOT, check=True)
+    committed = ROOT / "generated" / "include"
+    fresh = {p.relative_to(tmp_path / "include"): p.read_bytes()
+             for p in (tmp_path / "include").rglob("*") if p.is_file()}
+    ours = {p.relative_to(committed): p.read_bytes() for p in committed.rglob("*") if p.is_file()}
+    assert sorted(fresh) == sorted(ours)
+    stale = [str(k) for k in fresh if fresh[k] != ours[k]]
+    assert not stale, f"{stale} differ: regenerate with /usr/bin/python3 -m generator --out generated"

@@ -1,0 +1,42 @@
+# cmake -P script: install, check the tree is relocatable, build and run the example against it.
+file(REMOVE_RECURSE "${WORK_DIR}")
+set(prefix "${WORK_DIR}/prefix")
+
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(run_output "${out}" PARENT_SCOPE)
+endfunction()
+
+run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
+
+# Relocatable: nothing in the install tree may point into the build or source folder.
+file(GLOB_RECURSE installed "${prefix}/*.cmake" "${prefix}/*.h")
+foreach(f IN LISTS installed)
+  file(READ "${f}" text)
+  foreach(forbidden "${BUILD_DIR}" "${SOURCE_DIR}")
+    string(FIND "${text}" "${forbidden}" at)
+    if(NOT at EQUAL -1)
+      message(FATAL_ERROR "${f} refers to ${forbidden}: the package is not relocatable")
+    endif()
+  endforeach()
+endforeach()
+
+# Move the prefix before use, so any hidden absolute path would break the build.
+file(RENAME "${prefix}" "${WORK_DIR}/moved-prefix")
+run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples" -B "${WORK_DIR}/example-build"
+    -DCMAKE_PREFIX_PATH=${WORK_DIR}/moved-prefix -DCMAKE_BUILD_TYPE=Release)
+run(${CMAKE_COMMAND} --build "${WORK_DIR}/example-build")
+run("${WORK_DIR}/example-build/panel_and_slosh")
+message("${run_output}")
+
+# The example prints a table that ends at t = 10 and a back-substitution/QR agreement line.
+if(NOT run_output MATCHES "\n 10\\.00 ")
+  message(FATAL_ERROR "example output has no row for t = 10 s")
+endif()
+string(REGEX MATCH "relative difference ([0-9.e+-]+)" _ "${run_output}")
+if(NOT CMAKE_MATCH_1 OR CMAKE_MATCH_1 GREATER 1e-10)
+  message(FATAL_ERROR "back-substitution and QR disagree: ${CMAKE_MATCH_1}")
+endif()
