@@ -1,4 +1,6 @@
 cmake_minimum_required(VERSION 3.21)
+# Release means -O2 here (the benchmarks' documented configuration) unless the user says otherwise.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Flags for Release builds")
 project(backsub VERSION 0.1.0 LANGUAGES CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

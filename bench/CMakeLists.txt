@@ -1,0 +1,16 @@
+find_package(benchmark REQUIRED)
+
+add_executable(backsub_bench backsub_bench.cpp)
+target_link_libraries(backsub_bench PRIVATE backsub::backsub benchmark::benchmark)
+backsub_strict_warnings(backsub_bench)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _bench_config)
+target_compile_definitions(backsub_bench PRIVATE
+  BACKSUB_BUILD_INFO="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}, ${CMAKE_BUILD_TYPE}: ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bench_config}}")
+
+if(BACKSUB_PYTHON)
+  add_custom_target(fig4
+    COMMAND ${BACKSUB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fig4.py
+            --bench $<TARGET_FILE:backsub_bench> --out ${CMAKE_CURRENT_SOURCE_DIR}/results
+    DEPENDS backsub_bench USES_TERMINAL
+    COMMENT "Running the Fig. 4 benchmark grid (several minutes)")
+endif()
