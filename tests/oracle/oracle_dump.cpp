@@ -1,0 +1,193 @@
+// oracle_dump: reads a system description (JSON) on stdin, builds a backsub::Spacecraft from it and
+// prints, as one JSON object with 17 significant digits, what the independent SymPy derivation in
+// test_kanes_method.py compares against:
+//   M, f          Spacecraft::massMatrix (x = [rDDot_BN_B; omegaDot_BN_B; qDDot], no gravity)
+//   acc           Spacecraft::accelerations per method ("backsub", "householder-qr", ...)
+//   diagnostics   Spacecraft::diagnostics
+//   state         the packed state vector (for debugging the layout)
+//
+// Input (SPEC parameter names; effector lists and "external" optional):
+//   {"hub": {"mass", "r_BcB_B", "I_Bc_B", "r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B"},
+//    "hinged_rigid_bodies": [{<HingedRigidBody params>, "theta", "theta_dot"}, ...],
+//    "linear_spring_mass_dampers": [{<LinearSpringMassDamper params>, "rho", "rho_dot"}, ...],
+//    "external": {"force_B", "torque_B"}}
+// Deliberately no validation beyond shapes: this is a test tool, not the scenario loader.
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <backsub/spacecraft.h>
+
+namespace {
+
+using nlohmann::json;
+
+double num(const json& j, const std::string& what) {
+  if (!j.is_number()) throw std::runtime_error(what + ": expected a number");
+  return j.get<double>();
+}
+
+backsub::Vec3 vec3(const json& j, const std::string& what) {
+  if (!j.is_array() || j.size() != 3) throw std::runtime_error(what + ": expected 3 numbers");
+  backsub::Vec3 v;
+  for (int i = 0; i < 3; ++i) v(i) = num(j[static_cast<std::size_t>(i)], what);
+  return v;
+}
+
+backsub::Mat3 mat3(const json& j, const std::string& what) {
+  if (!j.is_array() || j.size() != 3) throw std::runtime_error(what + ": expected 3 rows");
+  backsub::Mat3 m;
+  for (int i = 0; i < 3; ++i) m.row(i) = vec3(j[static_cast<std::size_t>(i)], what).transpose();
+  return m;
+}
+
+const json& field(const json& obj, const std::string& name, const std::string& path) {
+  if (!obj.is_object() || !obj.contains(name)) throw std::runtime_error(path + "." + name + ": missing");
+  return obj.at(name);
+}
+
+// Fills a generated Params struct from a JSON object through visitParams.
+template <template <typename> class T>
+typename T<double>::Params readParams(const json& obj, const std::string& path) {
+  typename T<double>::Params p;
+  T<double>::visitParams(p, [&](const char* name, backsub::gen::ParamRule /*rule*/, auto& member) {
+    using M = std::decay_t<decltype(member)>;
+    const std::string where = path + "." + name;
+    const json& j = field(obj, name, path);
+    if constexpr (std::is_same_v<M, double>) {
+      member = num(j, where);
+    } else if constexpr (std::is_same_v<M, backsub::Vec3>) {
+      member = vec3(j, where);
+    } else if constexpr (std::is_same_v<M, backsub::Mat3>) {
+      member = mat3(j, where);
+    } else {
+      static_assert(sizeof(M) == 0, "oracle_dump: unsupported parameter type");
+    }
+  });
+  return p;
+}
+
+std::string fmt(double x) {
+  if (!std::isfinite(x)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+std::string vecJson(const Eigen::VectorXd& v) {
+  std::ostringstream os;
+  os << '[';
+  for (Eigen::Index i = 0; i < v.size(); ++i) os << (i ? ", " : "") << fmt(v(i));
+  os << ']';
+  return os.str();
+}
+
+std::string matJson(const Eigen::MatrixXd& m) {
+  std::ostringstream os;
+  os << '[';
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    os << (i ? ",\n    " : "") << vecJson(m.row(i).transpose());
+  }
+  os << ']';
+  return os.str();
+}
+
+int run() {
+  const json in = json::parse(std::cin);
+  const json& hubJ = field(in, "hub", "input");
+
+  backsub::HubParams hubParams = readParams<backsub::gen::RigidHub>(hubJ, "hub");
+  backsub::Spacecraft sc(hubParams);
+
+  const json empty = json::array();
+  const json& hinged = in.contains("hinged_rigid_bodies") ? in.at("hinged_rigid_bodies") : empty;
+  const json& slosh =
+      in.contains("linear_spring_mass_dampers") ? in.at("linear_spring_mass_dampers") : empty;
+  for (std::size_t i = 0; i < hinged.size(); ++i) {
+    sc.add<backsub::gen::HingedRigidBody>(readParams<backsub::gen::HingedRigidBody>(
+        hinged[i], "hinged_rigid_bodies[" + std::to_string(i) + "]"));
+  }
+  for (std::size_t i = 0; i < slosh.size(); ++i) {
+    sc.add<backsub::gen::LinearSpringMassDamper>(readParams<backsub::gen::LinearSpringMassDamper>(
+        slosh[i], "linear_spring_mass_dampers[" + std::to_string(i) + "]"));
+  }
+  if (in.contains("external")) {
+    const json& ext = in.at("external");
+    sc.setExternalLoads(vec3(field(ext, "force_B", "external"), "external.force_B"),
+                        vec3(field(ext, "torque_B", "external"), "external.torque_B"));
+  }
+
+  backsub::HubState hs;
+  hs.r_BN_N = vec3(field(hubJ, "r_BN_N", "hub"), "hub.r_BN_N");
+  hs.v_BN_N = vec3(field(hubJ, "v_BN_N", "hub"), "hub.v_BN_N");
+  hs.sigma_BN = vec3(field(hubJ, "sigma_BN", "hub"), "hub.sigma_BN");
+  hs.omega_BN_B = vec3(field(hubJ, "omega_BN_B", "hub"), "hub.omega_BN_B");
+  Eigen::VectorXd x = sc.packHubState(hs);
+  if (static_cast<std::size_t>(x.size()) != sc.stateSize()) {
+    throw std::runtime_error("packHubState size differs from stateSize()");
+  }
+  for (std::size_t i = 0; i < hinged.size(); ++i) {
+    const std::string path = "hinged_rigid_bodies[" + std::to_string(i) + "]";
+    const auto off = static_cast<Eigen::Index>(sc.stateOffset<backsub::gen::HingedRigidBody>(i));
+    x(off) = num(field(hinged[i], "theta", path), path + ".theta");
+    x(off + 1) = num(field(hinged[i], "theta_dot", path), path + ".theta_dot");
+  }
+  for (std::size_t i = 0; i < slosh.size(); ++i) {
+    const std::string path = "linear_spring_mass_dampers[" + std::to_string(i) + "]";
+    const auto off =
+        static_cast<Eigen::Index>(sc.stateOffset<backsub::gen::LinearSpringMassDamper>(i));
+    x(off) = num(field(slosh[i], "rho", path), path + ".rho");
+    x(off + 1) = num(field(slosh[i], "rho_dot", path), path + ".rho_dot");
+  }
+
+  Eigen::MatrixXd M;
+  Eigen::VectorXd f;
+  sc.massMatrix(x, &M, &f);
+
+  std::ostringstream os;
+  os << "{\n  \"state\": " << vecJson(x) << ",\n  \"M\": " << matJson(M) << ",\n  \"f\": "
+     << vecJson(f) << ",\n  \"acc\": {";
+  const backsub::Method methods[] = {backsub::Method::kBackSubstitution,
+                                     backsub::Method::kHouseholderQR,
+                                     backsub::Method::kColPivHouseholderQR,
+                                     backsub::Method::kPartialPivLU, backsub::Method::kLDLT};
+  bool first = true;
+  for (const backsub::Method m : methods) {
+    Eigen::VectorXd acc;
+    sc.accelerations(x, &acc, m);
+    os << (first ? "\n" : ",\n") << "    \"" << backsub::methodName(m) << "\": " << vecJson(acc);
+    first = false;
+  }
+  const backsub::Diagnostics d = sc.diagnostics(x);
+  os << "\n  },\n  \"diagnostics\": {\n"
+     << "    \"totalEnergy\": " << fmt(d.totalEnergy) << ",\n"
+     << "    \"angularMomentum_N\": " << vecJson(d.angularMomentum_N) << ",\n"
+     << "    \"rotationalEnergy\": " << fmt(d.rotationalEnergy) << ",\n"
+     << "    \"rotationalAngularMomentum_N\": " << vecJson(d.rotationalAngularMomentum_N) << ",\n"
+     << "    \"orbitalEnergy\": " << fmt(d.orbitalEnergy) << ",\n"
+     << "    \"orbitalAngularMomentum_N\": " << vecJson(d.orbitalAngularMomentum_N) << ",\n"
+     << "    \"mass\": " << fmt(d.mass) << ",\n"
+     << "    \"r_CN_N\": " << vecJson(d.r_CN_N) << "\n  }\n}\n";
+  std::cout << os.str();
+  return 0;
+}
+
+}  // namespace
+
+int main() {
+  try {
+    return run();
+  } catch (const std::exception& e) {
+    std::cerr << "oracle_dump: " << e.what() << '\n';
+    return 1;
+  }
+}
