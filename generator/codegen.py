@@ -112,8 +112,11 @@ def _entries(name: str, matrix: sp.Matrix, symmetric: bool):
             yield lhs, matrix[i, j], mirror
 
 
-def _emit(name, doc, outputs, symmetric, args, arg_order, printer, out_type):
-    """One function: joint CSE of every output, then assignments in declaration order."""
+def _emit(name, doc, outputs, symmetric, args, arg_order, printer, out_type, transposes=None):
+    """One function: joint CSE of every output, then assignments in declaration order.
+
+    `symmetric` outputs are computed on and above the diagonal and mirrored; each entry of
+    `transposes` ({"C": "B"}) is filled as the transpose of another output."""
     started = time.perf_counter()
     entries = [e for out_name, matrix in outputs.items()
                for e in _entries(out_name, matrix, out_name in symmetric)]
@@ -132,6 +135,10 @@ def _emit(name, doc, outputs, symmetric, args, arg_order, printer, out_type):
         if mirror:
             mirrors.append(f"{mirror} = {lhs};")
     fn.body.extend(mirrors)
+    for target, source in (transposes or {}).items():
+        rows, cols = outputs[source].shape
+        fn.body.extend(f"out->{target}({j}, {i}) = out->{source}({i}, {j});"
+                       for i in range(rows) for j in range(cols))
     fn.ops = int(sum(sp.count_ops(e) for _, e in replacements) + sum(sp.count_ops(e) for e in reduced))
     fn.temporaries = len(replacements)
     log.info("  %-28s %-18s ops %5d  temporaries %4d  (%.2f s)", "", name, fn.ops,
@@ -157,11 +164,21 @@ def _render_model(env, model: Model, derivation: kane.Derivation) -> str:
               derivation.energy_momentum, set(), args, ["p", "q", "qDot", "v_BN_B", "omega_BN_B"],
               printer, "EnergyMomentum<Scalar>"),
     ]
+    reduced = kane.eliminate_scalar_coordinate(derivation.kane_terms)
+    if reduced is not None:
+        functions.append(_emit(
+            "backSubstitution",
+            "Kane terms with this effector's coordinate eliminated (a division by the scalar "
+            "M_qq): qDDot = ab * [rDDot_BN_B; omegaDot_BN_B] + c, and the contributions to the "
+            "hub's A, B, C, D, vecTrans, vecRot.",
+            reduced, {"A", "D"}, args, ["p", "q", "qDot", "omega_BN_B"], printer,
+            f"BackSubTerms<Scalar, {n}>", transposes={"C": "B"}))
     params = [{"name": p.name, "type": _CPP_TYPES[p.shape], "zero": _CPP_ZERO[p.shape],
                "rule": p.rule, "doc": p.doc} for p in model.params]
     return env.get_template("effector.h.j2").render(
         model=model, class_name=class_name(model.type_name), num_coords=n, params=params,
-        coordinates=model.coordinates, functions=functions)
+        coordinates=model.coordinates, functions=functions,
+        numeric_back_substitution=reduced is None)
 
 
 def environment() -> jinja2.Environment:

@@ -107,3 +107,28 @@ def derive(model: Model) -> Derivation:
         "angularMomentum_B": angular_momentum,
     }
     return Derivation(model, kane_terms, mass_properties, energy_momentum)
+
+
+def eliminate_scalar_coordinate(kane_terms: dict) -> dict | None:
+    """Back-substitution terms for an effector with at most one coordinate, symbolically.
+
+    With one coordinate the only inverse is 1/M_qq, a scalar, so the reduction can join the
+    function's CSE and exploit the symmetry of M_hh - M_qh^T M_qh / M_qq (A and D symmetric,
+    C = B^T). Larger coordinate blocks are factored numerically instead (returns None).
+    """
+    M_qh, M_qq = kane_terms["M_qh"], kane_terms["M_qq"]
+    n = M_qq.shape[0]
+    if n > 1:
+        return None
+    M = kane_terms["M_hh"]
+    f = kane_terms["f_h"]
+    if n == 1:
+        inverse = 1 / M_qq[0, 0]
+        ab = -inverse * M_qh
+        c = inverse * kane_terms["f_q"]
+        M = M + M_qh.T * ab
+        f = f - M_qh.T * c
+    else:
+        ab, c = sp.zeros(0, 6), sp.zeros(0, 1)
+    return {"ab": ab, "c": c, "A": M[:3, :3], "B": M[:3, 3:], "D": M[3:, 3:],
+            "vecTrans": f[:3, :], "vecRot": f[3:, :]}

@@ -177,13 +177,100 @@ struct LinearSpringMassDamper {
     out->angularMomentum_B(2) = p.mass*(-(tmp0*tmp5) + tmp1*tmp4);
   }
 
-  // Kane terms with this effector's coordinates eliminated: back-substitution form and its
-  // contributions to the hub's A, B, C, D, vecTrans, vecRot.
-  static void backSubstitution(const Params& p, const Coords& q, const Coords& qDot,
-                               const Vec3<Scalar>& omega_BN_B, BackSubTerms<Scalar, 1>* out) {
-    KaneTerms<Scalar, 1> terms;
-    kaneTerms(p, q, qDot, omega_BN_B, &terms);
-    reduceToBackSubstitution(terms, out);
+  // Kane terms with this effector's coordinate eliminated (a division by the scalar M_qq): qDDot = ab * [rDDot_BN_B; omegaDot_BN_B] + c, and the contributions to the hub's A, B, C, D, vecTrans, vecRot.
+  // Total ops: 204, temporaries: 42
+  static void backSubstitution(const Params& p, const Coords& q, const Coords& qDot, const Vec3<Scalar>& omega_BN_B, BackSubTerms<Scalar, 1>* out) {
+    const Scalar tmp0 = (p.p_hat_B(0)*p.p_hat_B(0));
+    const Scalar tmp1 = (p.p_hat_B(1)*p.p_hat_B(1));
+    const Scalar tmp2 = (p.p_hat_B(2)*p.p_hat_B(2));
+    const Scalar tmp3 = (Scalar(1) / (p.mass*tmp0 + p.mass*tmp1 + p.mass*tmp2));
+    const Scalar tmp4 = p.mass*tmp3;
+    const Scalar tmp5 = p.p_hat_B(1)*q(0) + p.r_PB_B(1);
+    const Scalar tmp6 = p.mass*tmp5;
+    const Scalar tmp7 = p.p_hat_B(2)*q(0) + p.r_PB_B(2);
+    const Scalar tmp8 = -tmp7;
+    const Scalar tmp9 = p.mass*tmp8;
+    const Scalar tmp10 = p.p_hat_B(1)*tmp9 + p.p_hat_B(2)*tmp6;
+    const Scalar tmp11 = tmp10*tmp3;
+    const Scalar tmp12 = p.mass*tmp7;
+    const Scalar tmp13 = p.p_hat_B(0)*q(0) + p.r_PB_B(0);
+    const Scalar tmp14 = -tmp13;
+    const Scalar tmp15 = p.mass*tmp14;
+    const Scalar tmp16 = p.p_hat_B(0)*tmp12 + p.p_hat_B(2)*tmp15;
+    const Scalar tmp17 = tmp16*tmp3;
+    const Scalar tmp18 = p.mass*tmp13;
+    const Scalar tmp19 = -tmp5;
+    const Scalar tmp20 = p.mass*tmp19;
+    const Scalar tmp21 = p.p_hat_B(0)*tmp20 + p.p_hat_B(1)*tmp18;
+    const Scalar tmp22 = tmp21*tmp3;
+    const Scalar tmp23 = Scalar(2)*qDot(0);
+    const Scalar tmp24 = p.p_hat_B(2)*tmp23;
+    const Scalar tmp25 = omega_BN_B(0)*tmp5 - (omega_BN_B(1)*tmp13);
+    const Scalar tmp26 = -(omega_BN_B(0)*tmp7) + omega_BN_B(2)*tmp13;
+    const Scalar tmp27 = omega_BN_B(1)*tmp24 + omega_BN_B(1)*tmp25 - (omega_BN_B(2)*p.p_hat_B(1)*tmp23) - (omega_BN_B(2)*tmp26);
+    const Scalar tmp28 = p.mass*tmp27;
+    const Scalar tmp29 = omega_BN_B(1)*tmp7 - (omega_BN_B(2)*tmp5);
+    const Scalar tmp30 = -(omega_BN_B(0)*tmp24) - (omega_BN_B(0)*tmp25) + Scalar(2)*omega_BN_B(2)*p.p_hat_B(0)*qDot(0) + omega_BN_B(2)*tmp29;
+    const Scalar tmp31 = p.mass*tmp30;
+    const Scalar tmp32 = omega_BN_B(0)*p.p_hat_B(1)*tmp23 + omega_BN_B(0)*tmp26 - (omega_BN_B(1)*p.p_hat_B(0)*tmp23) - (omega_BN_B(1)*tmp29);
+    const Scalar tmp33 = p.mass*tmp32;
+    const Scalar tmp34 = -(p.c*qDot(0)) - (p.k*q(0)) - (p.p_hat_B(0)*tmp28) - (p.p_hat_B(1)*tmp31) - (p.p_hat_B(2)*tmp33);
+    const Scalar tmp35 = tmp3*tmp34;
+    const Scalar tmp36 = -p.mass;
+    const Scalar tmp37 = (p.mass*p.mass)*tmp3;
+    const Scalar tmp38 = p.p_hat_B(0)*tmp37;
+    const Scalar tmp39 = p.mass*p.p_hat_B(0);
+    const Scalar tmp40 = p.mass*p.p_hat_B(1);
+    const Scalar tmp41 = p.mass*p.p_hat_B(2);
+    out->ab(0, 0) = -(p.p_hat_B(0)*tmp4);
+    out->ab(0, 1) = -(p.p_hat_B(1)*tmp4);
+    out->ab(0, 2) = -(p.p_hat_B(2)*tmp4);
+    out->ab(0, 3) = -tmp11;
+    out->ab(0, 4) = -tmp17;
+    out->ab(0, 5) = -tmp22;
+    out->c(0) = tmp35;
+    out->A(0, 0) = -(tmp0*tmp37) - tmp36;
+    out->A(0, 1) = -(p.p_hat_B(1)*tmp38);
+    out->A(0, 2) = -(p.p_hat_B(2)*tmp38);
+    out->A(1, 1) = -(tmp1*tmp37) - tmp36;
+    out->A(1, 2) = -(p.p_hat_B(1)*p.p_hat_B(2)*tmp37);
+    out->A(2, 2) = -(tmp2*tmp37) - tmp36;
+    out->B(0, 0) = -(tmp11*tmp39);
+    out->B(0, 1) = p.mass*tmp7 - (tmp17*tmp39);
+    out->B(0, 2) = p.mass*tmp19 - (tmp22*tmp39);
+    out->B(1, 0) = p.mass*tmp8 - (tmp11*tmp40);
+    out->B(1, 1) = -(tmp17*tmp40);
+    out->B(1, 2) = p.mass*tmp13 - (tmp22*tmp40);
+    out->B(2, 0) = p.mass*tmp5 - (tmp11*tmp41);
+    out->B(2, 1) = p.mass*tmp14 - (tmp17*tmp41);
+    out->B(2, 2) = -(tmp22*tmp41);
+    out->D(0, 0) = p.mass*(tmp5*tmp5) + p.mass*(tmp8*tmp8) - ((tmp10*tmp10)*tmp3);
+    out->D(0, 1) = -(tmp11*tmp16) + tmp14*tmp6;
+    out->D(0, 2) = -(tmp11*tmp21) + tmp13*tmp9;
+    out->D(1, 1) = p.mass*(tmp14*tmp14) + p.mass*(tmp7*tmp7) - ((tmp16*tmp16)*tmp3);
+    out->D(1, 2) = tmp12*tmp19 - (tmp17*tmp21);
+    out->D(2, 2) = p.mass*(tmp13*tmp13) + p.mass*(tmp19*tmp19) - ((tmp21*tmp21)*tmp3);
+    out->vecTrans(0) = -tmp28 - (tmp35*tmp39);
+    out->vecTrans(1) = -tmp31 - (tmp35*tmp40);
+    out->vecTrans(2) = -tmp33 - (tmp35*tmp41);
+    out->vecRot(0) = -(tmp11*tmp34) - (tmp30*tmp9) - (tmp32*tmp6);
+    out->vecRot(1) = -(tmp12*tmp27) - (tmp15*tmp32) - (tmp17*tmp34);
+    out->vecRot(2) = -(tmp18*tmp30) - (tmp20*tmp27) - (tmp22*tmp34);
+    out->A(1, 0) = out->A(0, 1);
+    out->A(2, 0) = out->A(0, 2);
+    out->A(2, 1) = out->A(1, 2);
+    out->D(1, 0) = out->D(0, 1);
+    out->D(2, 0) = out->D(0, 2);
+    out->D(2, 1) = out->D(1, 2);
+    out->C(0, 0) = out->B(0, 0);
+    out->C(1, 0) = out->B(0, 1);
+    out->C(2, 0) = out->B(0, 2);
+    out->C(0, 1) = out->B(1, 0);
+    out->C(1, 1) = out->B(1, 1);
+    out->C(2, 1) = out->B(1, 2);
+    out->C(0, 2) = out->B(2, 0);
+    out->C(1, 2) = out->B(2, 1);
+    out->C(2, 2) = out->B(2, 2);
   }
 };
 

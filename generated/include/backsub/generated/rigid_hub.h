@@ -149,13 +149,66 @@ struct RigidHub {
     out->angularMomentum_B(2) = p.mass*(p.r_BcB_B(0)*tmp4 - (p.r_BcB_B(1)*tmp5)) + tmp2;
   }
 
-  // Kane terms with this effector's coordinates eliminated: back-substitution form and its
-  // contributions to the hub's A, B, C, D, vecTrans, vecRot.
-  static void backSubstitution(const Params& p, const Coords& q, const Coords& qDot,
-                               const Vec3<Scalar>& omega_BN_B, BackSubTerms<Scalar, 0>* out) {
-    KaneTerms<Scalar, 0> terms;
-    kaneTerms(p, q, qDot, omega_BN_B, &terms);
-    reduceToBackSubstitution(terms, out);
+  // Kane terms with this effector's coordinate eliminated (a division by the scalar M_qq): qDDot = ab * [rDDot_BN_B; omegaDot_BN_B] + c, and the contributions to the hub's A, B, C, D, vecTrans, vecRot.
+  // Total ops: 86, temporaries: 15
+  static void backSubstitution(const Params& p, const Coords& /*q*/, const Coords& /*qDot*/, const Vec3<Scalar>& omega_BN_B, BackSubTerms<Scalar, 0>* out) {
+    const Scalar tmp0 = p.mass*p.r_BcB_B(2);
+    const Scalar tmp1 = p.mass*p.r_BcB_B(1);
+    const Scalar tmp2 = p.mass*p.r_BcB_B(0);
+    const Scalar tmp3 = p.mass*(p.r_BcB_B(1)*p.r_BcB_B(1));
+    const Scalar tmp4 = p.mass*(p.r_BcB_B(2)*p.r_BcB_B(2));
+    const Scalar tmp5 = p.mass*(p.r_BcB_B(0)*p.r_BcB_B(0));
+    const Scalar tmp6 = omega_BN_B(0)*p.r_BcB_B(1) - (omega_BN_B(1)*p.r_BcB_B(0));
+    const Scalar tmp7 = -(omega_BN_B(0)*p.r_BcB_B(2)) + omega_BN_B(2)*p.r_BcB_B(0);
+    const Scalar tmp8 = omega_BN_B(1)*tmp6 - (omega_BN_B(2)*tmp7);
+    const Scalar tmp9 = omega_BN_B(1)*p.r_BcB_B(2) - (omega_BN_B(2)*p.r_BcB_B(1));
+    const Scalar tmp10 = -(omega_BN_B(0)*tmp6) + omega_BN_B(2)*tmp9;
+    const Scalar tmp11 = omega_BN_B(0)*tmp7 - (omega_BN_B(1)*tmp9);
+    const Scalar tmp12 = omega_BN_B(0)*p.I_Bc_B(0, 2) + omega_BN_B(1)*p.I_Bc_B(1, 2) + omega_BN_B(2)*p.I_Bc_B(2, 2);
+    const Scalar tmp13 = omega_BN_B(0)*p.I_Bc_B(0, 1) + omega_BN_B(1)*p.I_Bc_B(1, 1) + omega_BN_B(2)*p.I_Bc_B(1, 2);
+    const Scalar tmp14 = omega_BN_B(0)*p.I_Bc_B(0, 0) + omega_BN_B(1)*p.I_Bc_B(0, 1) + omega_BN_B(2)*p.I_Bc_B(0, 2);
+    out->A(0, 0) = p.mass;
+    out->A(0, 1) = Scalar(0);
+    out->A(0, 2) = Scalar(0);
+    out->A(1, 1) = p.mass;
+    out->A(1, 2) = Scalar(0);
+    out->A(2, 2) = p.mass;
+    out->B(0, 0) = Scalar(0);
+    out->B(0, 1) = tmp0;
+    out->B(0, 2) = -tmp1;
+    out->B(1, 0) = -tmp0;
+    out->B(1, 1) = Scalar(0);
+    out->B(1, 2) = tmp2;
+    out->B(2, 0) = tmp1;
+    out->B(2, 1) = -tmp2;
+    out->B(2, 2) = Scalar(0);
+    out->D(0, 0) = p.I_Bc_B(0, 0) + tmp3 + tmp4;
+    out->D(0, 1) = p.I_Bc_B(0, 1) - (p.r_BcB_B(0)*tmp1);
+    out->D(0, 2) = p.I_Bc_B(0, 2) - (p.r_BcB_B(0)*tmp0);
+    out->D(1, 1) = p.I_Bc_B(1, 1) + tmp4 + tmp5;
+    out->D(1, 2) = p.I_Bc_B(1, 2) - (p.r_BcB_B(1)*tmp0);
+    out->D(2, 2) = p.I_Bc_B(2, 2) + tmp3 + tmp5;
+    out->vecTrans(0) = -(p.mass*tmp8);
+    out->vecTrans(1) = -(p.mass*tmp10);
+    out->vecTrans(2) = -(p.mass*tmp11);
+    out->vecRot(0) = -(omega_BN_B(1)*tmp12) + omega_BN_B(2)*tmp13 + p.mass*p.r_BcB_B(2)*tmp10 - (tmp1*tmp11);
+    out->vecRot(1) = omega_BN_B(0)*tmp12 - (omega_BN_B(2)*tmp14) - (tmp0*tmp8) + tmp11*tmp2;
+    out->vecRot(2) = -(omega_BN_B(0)*tmp13) + omega_BN_B(1)*tmp14 + p.mass*p.r_BcB_B(1)*tmp8 - (tmp10*tmp2);
+    out->A(1, 0) = out->A(0, 1);
+    out->A(2, 0) = out->A(0, 2);
+    out->A(2, 1) = out->A(1, 2);
+    out->D(1, 0) = out->D(0, 1);
+    out->D(2, 0) = out->D(0, 2);
+    out->D(2, 1) = out->D(1, 2);
+    out->C(0, 0) = out->B(0, 0);
+    out->C(1, 0) = out->B(0, 1);
+    out->C(2, 0) = out->B(0, 2);
+    out->C(0, 1) = out->B(1, 0);
+    out->C(1, 1) = out->B(1, 1);
+    out->C(2, 1) = out->B(1, 2);
+    out->C(0, 2) = out->B(2, 0);
+    out->C(1, 2) = out->B(2, 1);
+    out->C(2, 2) = out->B(2, 2);
   }
 };
 
