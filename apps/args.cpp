@@ -1,0 +1,128 @@
+#include <string_view>
+
+#include "cli.h"
+
+namespace backsub::cli {
+namespace {
+
+constexpr const char* kHint = " (see 'backsub --help')";
+
+struct Spec {
+  const char* command;
+  bool scenarioRequired;
+  bool outputs;  // --out, --final
+  bool method;
+  bool json;
+};
+
+constexpr Spec kSpecs[] = {
+    {"simulate", false, true, true, true},
+    {"derivatives", true, false, true, true},  // its output is JSON anyway; --json is accepted
+    {"validate", true, false, false, false},
+};
+
+const Spec* findSpec(const std::string& command) {
+  for (const Spec& spec : kSpecs) {
+    if (command == spec.command) return &spec;
+  }
+  return nullptr;
+}
+
+bool isHelp(const std::string& arg) { return arg == "--help" || arg == "-h" || arg == "help"; }
+
+}  // namespace
+
+const char* usageText() {
+  return R"(usage: backsub <command> [options]
+
+Multibody spacecraft dynamics by back-substitution: a rigid hub with hinged panels and
+fuel-slosh particles (see SPEC.md for the physics and the scenario file format).
+
+commands:
+  simulate [SCENARIO.json] [--out FILE.csv] [--final FILE.json] [--method M] [--json]
+      Integrates the scenario (without a file: the built-in default, scenarios/default.json)
+      and prints a summary: steps, wall time, final state, energy and momentum drift.
+      --out FILE.csv     time history: t, hub states, effector states, energy and momentum
+      --final FILE.json  a scenario whose initial state is the final state (to continue a run)
+      --json             the summary as one JSON object on stdout
+  derivatives SCENARIO.json [--method M]
+      The state derivative at the initial state, as one JSON object (17 significant digits).
+  validate SCENARIO.json
+      Checks the scenario file and prints "ok", or the first error.
+  help, --help
+      This text.
+
+options:
+  --method M   backsub (default, back-substitution), householder-qr (full mass matrix,
+               the paper's baseline), col-piv-qr, lu, ldlt
+
+exit status: 0 success, 2 invalid input or usage, 1 any other failure (one line on stderr).
+)";
+}
+
+Options parseArgs(const std::vector<std::string>& args) {
+  Options options;
+  if (args.empty()) throw UsageError(std::string("missing command") + kHint);
+  if (isHelp(args[0])) {
+    options.command = "help";
+    return options;
+  }
+  const Spec* spec = findSpec(args[0]);
+  if (!spec) throw UsageError("unknown command '" + args[0] + "'" + kHint);
+  options.command = spec->command;
+
+  bool haveScenario = false;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    std::string arg = args[i];
+    if (arg == "--help" || arg == "-h") {
+      options.command = "help";
+      return options;
+    }
+    if (arg.size() < 2 || arg.compare(0, 2, "--") != 0 || arg == "--") {
+      if (arg != "-" && arg.size() > 1 && arg[0] == '-') {
+        throw UsageError("unknown option '" + arg + "' for '" + spec->command + "'" + kHint);
+      }
+      if (haveScenario) {
+        throw UsageError("unexpected argument '" + arg + "': " + spec->command +
+                         " takes one scenario file" + kHint);
+      }
+      options.scenarioPath = arg;
+      haveScenario = true;
+      continue;
+    }
+    // --name value or --name=value
+    std::string name = arg;
+    std::string value;
+    bool inlineValue = false;
+    if (const std::size_t eq = arg.find('='); eq != std::string::npos) {
+      name = arg.substr(0, eq);
+      value = arg.substr(eq + 1);
+      inlineValue = true;
+    }
+    const bool takesValue = (spec->outputs && (name == "--out" || name == "--final")) ||
+                            (spec->method && name == "--method");
+    const bool isFlag = spec->json && name == "--json";
+    if (!takesValue && !isFlag) {
+      throw UsageError("unknown option '" + name + "' for '" + spec->command + "'" + kHint);
+    }
+    if (isFlag) {
+      if (inlineValue) throw UsageError("option --json takes no value" + std::string(kHint));
+      options.json = true;
+      continue;
+    }
+    if (!inlineValue) {
+      if (i + 1 >= args.size()) throw UsageError("option " + name + " needs a value" + kHint);
+      value = args[++i];
+    }
+    if (value.empty()) throw UsageError("option " + name + " needs a non-empty value" + kHint);
+    if (name == "--out") options.outPath = value;
+    if (name == "--final") options.finalPath = value;
+    if (name == "--method") options.method = parseMethod(value);
+  }
+  if (spec->scenarioRequired && !haveScenario) {
+    throw UsageError(std::string(spec->command) + ": missing SCENARIO.json argument" + kHint);
+  }
+  return options;
+}
+
+}  // namespace backsub::cli

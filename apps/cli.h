@@ -1,0 +1,36 @@
+#pragma once
+// The backsub command line (SPEC section 5): options, and one function per subcommand.
+
+#include <string>
+#include <vector>
+
+#include <backsub/errors.h>
+#include <backsub/spacecraft.h>
+
+namespace backsub::cli {
+
+// A malformed command line. Like a bad scenario it exits with status 2.
+class UsageError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+struct Options {
+  std::string command;       // "simulate", "derivatives", "validate" or "help"
+  std::string scenarioPath;  // empty: the built-in default (simulate only)
+  std::string outPath;       // --out
+  std::string finalPath;     // --final
+  Method method = Method::kBackSubstitution;
+  bool json = false;
+};
+
+// Throws UsageError (unknown subcommand or option, missing value or argument) or InputError
+// (bad --method) with a one-line message.
+Options parseArgs(const std::vector<std::string>& args);
+const char* usageText();
+
+int runSimulate(const Options& options);
+int runDerivatives(const Options& options);
+int runValidate(const Options& options);
+
+}  // namespace backsub::cli

@@ -1,0 +1,49 @@
+// `backsub derivatives` and `backsub validate`: look at a scenario without integrating it.
+
+#include <cmath>
+#include <iostream>
+#include <stdexcept>
+
+#include "cli.h"
+#include "input.h"
+#include "json_text.h"
+
+namespace backsub::cli {
+
+int runDerivatives(const Options& o) {
+  const Input input = loadInput(o.scenarioPath);
+  const std::unique_ptr<Spacecraft> sc = buildSpacecraft(input.scenario);
+  const Eigen::VectorXd x = initialState(input.scenario, *sc);
+  Eigen::VectorXd xDot(x.size());
+  sc->derivatives(x, &xDot, o.method);
+  if (!xDot.allFinite()) {
+    throw std::runtime_error(input.name + ": the state derivative is not finite (singular system?)");
+  }
+
+  Json out = Json::object();
+  out["hub"] = Json{{"rDDot_BN_N", toJson(xDot.segment<3>(3))},
+                    {"omegaDot_BN_B", toJson(xDot.segment<3>(9))}};
+  for (const char* list : effectorListNames()) {
+    out[list] = Json::array();
+    const std::size_t count = effectorCount(input.scenario, list);
+    for (std::size_t i = 0; i < count; ++i) out[list].push_back(Json::object());
+  }
+  // Coordinate slots come in state order; a second derivative sits at the rate's index in xDot.
+  for (const CoordinateSlot& slot : coordinateSlots(input.scenario, *sc)) {
+    out[slot.listName][slot.index][std::string(slot.name) + "_ddot"] =
+        xDot(static_cast<Eigen::Index>(slot.rateOffset));
+  }
+  std::cout << toJsonText(out, NumberFormat::kSeventeenDigits);
+  std::cout.flush();
+  return std::cout ? 0 : 1;
+}
+
+int runValidate(const Options& o) {
+  const Input input = loadInput(o.scenarioPath);
+  // The Spacecraft checks its parameters too; building it proves the scenario is usable.
+  buildSpacecraft(input.scenario);
+  std::cout << "ok\n";
+  return 0;
+}
+
+}  // namespace backsub::cli

@@ -1,0 +1,50 @@
+// Entry point: maps failures to SPEC's exit codes (2 bad input or usage, 1 anything else) and
+// prints them on one stderr line.
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "cli.h"
+
+namespace {
+
+std::string oneLine(std::string s) {
+  for (char& c : s) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return s;
+}
+
+int fail(int code, const std::string& message) {
+  std::cout.flush();
+  std::cerr << "backsub: " << oneLine(message) << std::endl;
+  return code;
+}
+
+int run(const std::vector<std::string>& args) {
+  using namespace backsub::cli;
+  const Options options = parseArgs(args);
+  if (options.command == "help") {
+    std::cout << usageText();
+    return 0;
+  }
+  if (options.command == "simulate") return runSimulate(options);
+  if (options.command == "derivatives") return runDerivatives(options);
+  return runValidate(options);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const backsub::InputError& e) {
+    return fail(2, e.what());
+  } catch (const std::exception& e) {
+    return fail(1, e.what());
+  } catch (...) {
+    return fail(1, "unexpected error");
+  }
+}

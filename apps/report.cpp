@@ -1,0 +1,220 @@
+#include "report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+namespace backsub::cli {
+namespace {
+
+double relativeChange(double initial, double now) {
+  const double change = std::abs(now - initial);
+  return initial != 0 ? change / std::abs(initial) : change;
+}
+
+double relativeChange(const Vec3& initial, const Vec3& now) {
+  const double change = (now - initial).norm();
+  return initial.norm() != 0 ? change / initial.norm() : change;
+}
+
+void record(Drift* drift, double relative) {
+  drift->relative = relative;
+  drift->maxRelative = std::max(drift->maxRelative, relative);
+}
+
+std::string num(double v, const char* format = "%.6g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+std::string vec(const Vec3& v) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "[% .9e, % .9e, % .9e]", v(0), v(1), v(2));
+  return buf;
+}
+
+const char* integratorName(const IntegratorSettings& s) {
+  return s.kind == IntegratorSettings::Kind::kRK4 ? "rk4" : "rkf45";
+}
+
+// Each effector's coordinates when there are few, their ranges when there are many.
+template <template <typename> class T>
+void printList(const std::vector<EffectorState<T>>& list, std::ostream& out) {
+  using Type = T<double>;
+  if (list.empty()) return;
+  out << Type::kListName << " (" << list.size() << ")\n";
+  constexpr std::size_t kListEach = 4;
+  for (std::size_t c = 0; c < static_cast<std::size_t>(Type::kNumCoords); ++c) {
+    const std::string name = Type::kCoordNames[c];
+    const auto ci = static_cast<Eigen::Index>(c);
+    if (list.size() <= kListEach) {
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        out << "  [" << i << "] " << name << " = " << num(list[i].q(ci), "% .9e") << ", "
+            << name << "_dot = " << num(list[i].qDot(ci), "% .9e") << "\n";
+      }
+      continue;
+    }
+    double qMin = INFINITY, qMax = -INFINITY, rMin = INFINITY, rMax = -INFINITY;
+    for (const auto& e : list) {
+      qMin = std::min(qMin, e.q(ci));
+      qMax = std::max(qMax, e.q(ci));
+      rMin = std::min(rMin, e.qDot(ci));
+      rMax = std::max(rMax, e.qDot(ci));
+    }
+    out << "  " << name << " in [" << num(qMin) << ", " << num(qMax) << "], " << name
+        << "_dot in [" << num(rMin) << ", " << num(rMax) << "]\n";
+  }
+}
+
+void printDrift(std::ostream& out, const char* label, double initial, double final,
+                const Drift& d) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%-26s initial % .12e  final % .12e  drift %.3e (max %.3e)\n",
+                label, initial, final, d.relative, d.maxRelative);
+  out << buf;
+}
+
+Json driftJson(double initial, double final, const Drift& d) {
+  return Json{{"initial", initial},
+              {"final", final},
+              {"relative_drift", d.relative},
+              {"max_relative_drift", d.maxRelative}};
+}
+
+Json driftJson(const Vec3& initial, const Vec3& final, const Drift& d) {
+  return Json{{"initial", toJson(initial)},
+              {"final", toJson(final)},
+              {"relative_drift", d.relative},
+              {"max_relative_drift", d.maxRelative}};
+}
+
+template <template <typename> class T>
+Json listJson(const std::vector<EffectorState<T>>& list) {
+  using Type = T<double>;
+  Json array = Json::array();
+  for (const auto& e : list) {
+    Json item = Json::object();
+    for (std::size_t c = 0; c < static_cast<std::size_t>(Type::kNumCoords); ++c) {
+      const std::string name = Type::kCoordNames[c];
+      item[name] = e.q(static_cast<Eigen::Index>(c));
+      item[name + "_dot"] = e.qDot(static_cast<Eigen::Index>(c));
+    }
+    array.push_back(item);
+  }
+  return array;
+}
+
+}  // namespace
+
+void ConservationTracker::add(const Diagnostics& d) {
+  if (!started_) {
+    initial_ = d;
+    started_ = true;
+  }
+  last_ = d;
+  record(&energy, relativeChange(initial_.totalEnergy, d.totalEnergy));
+  record(&angularMomentum, relativeChange(initial_.angularMomentum_N, d.angularMomentum_N));
+  record(&rotationalEnergy, relativeChange(initial_.rotationalEnergy, d.rotationalEnergy));
+  record(&rotationalAngularMomentum,
+         relativeChange(initial_.rotationalAngularMomentum_N, d.rotationalAngularMomentum_N));
+  record(&orbitalEnergy, relativeChange(initial_.orbitalEnergy, d.orbitalEnergy));
+  record(&orbitalAngularMomentum,
+         relativeChange(initial_.orbitalAngularMomentum_N, d.orbitalAngularMomentum_N));
+}
+
+void printReport(const SimulationReport& r, std::ostream& out) {
+  const Scenario& s = r.finalScenario;
+  const SimulationSettings& sim = s.simulation;
+  const HubState& hub = s.hubState;
+  const ConservationTracker& c = r.conservation;
+  out << "scenario    " << r.scenarioName << "\n";
+  out << "method      " << methodName(r.method) << "\n";
+  out << "integrator  " << integratorName(sim.integrator) << ", "
+      << (sim.integrator.kind == IntegratorSettings::Kind::kRK4 ? "dt " : "output interval ")
+      << num(sim.integrator.dt) << " s, duration " << num(sim.duration) << " s";
+  if (sim.integrator.kind == IntegratorSettings::Kind::kRKF45) {
+    out << ", rel_tol " << num(sim.integrator.relTol) << ", abs_tol " << num(sim.integrator.absTol);
+  }
+  out << "\n";
+  out << "steps       " << r.stats.steps;
+  if (sim.integrator.kind == IntegratorSettings::Kind::kRKF45) {
+    out << " accepted, " << r.stats.rejectedSteps << " rejected";
+  }
+  out << " (" << r.stats.derivativeCalls << " derivative evaluations)\n";
+  out << "wall time   " << num(r.wallTime, "%.6f") << " s (integration; "
+      << num(r.outputTime, "%.6f") << " s of it in output)\n";
+  out << "final time  " << num(r.finalTime, "%.9g") << " s\n";
+  out << "hub         r_BN_N     " << vec(hub.r_BN_N) << "\n";
+  out << "            v_BN_N     " << vec(hub.v_BN_N) << "\n";
+  out << "            sigma_BN   " << vec(hub.sigma_BN) << "\n";
+  out << "            omega_BN_B " << vec(hub.omega_BN_B) << "\n";
+  s.forEachList([&](const auto& list) { printList(list, out); });
+  printDrift(out, "total energy", c.initial().totalEnergy, c.last().totalEnergy, c.energy);
+  printDrift(out, "angular momentum |H_N|", c.initial().angularMomentum_N.norm(),
+             c.last().angularMomentum_N.norm(), c.angularMomentum);
+  if (s.mu > 0) {
+    printDrift(out, "rotational energy", c.initial().rotationalEnergy, c.last().rotationalEnergy,
+               c.rotationalEnergy);
+    printDrift(out, "rotational |H| about C", c.initial().rotationalAngularMomentum_N.norm(),
+               c.last().rotationalAngularMomentum_N.norm(), c.rotationalAngularMomentum);
+    printDrift(out, "orbital energy", c.initial().orbitalEnergy, c.last().orbitalEnergy,
+               c.orbitalEnergy);
+    printDrift(out, "orbital |H|", c.initial().orbitalAngularMomentum_N.norm(),
+               c.last().orbitalAngularMomentum_N.norm(), c.orbitalAngularMomentum);
+  }
+  if (!r.outPath.empty()) out << "wrote       " << r.outPath << " (time history)\n";
+  if (!r.finalPath.empty()) out << "wrote       " << r.finalPath << " (final state)\n";
+}
+
+Json reportJson(const SimulationReport& r) {
+  const Scenario& s = r.finalScenario;
+  const SimulationSettings& sim = s.simulation;
+  const ConservationTracker& c = r.conservation;
+  Json j = Json::object();
+  j["scenario"] = r.scenarioName;
+  j["method"] = methodName(r.method);
+  j["integrator"] = integratorName(sim.integrator);
+  j["dt"] = sim.integrator.dt;
+  j["duration"] = sim.duration;
+  j["output_every"] = sim.outputEvery;
+  if (sim.integrator.kind == IntegratorSettings::Kind::kRKF45) {
+    j["rel_tol"] = sim.integrator.relTol;
+    j["abs_tol"] = sim.integrator.absTol;
+  }
+  j["steps"] = r.stats.steps;
+  j["rejected_steps"] = r.stats.rejectedSteps;
+  j["derivative_calls"] = r.stats.derivativeCalls;
+  j["wall_time_s"] = r.wallTime;
+  j["output_time_s"] = r.outputTime;
+  j["final_time"] = r.finalTime;
+  j["hub"] = Json{{"r_BN_N", toJson(s.hubState.r_BN_N)},
+                  {"v_BN_N", toJson(s.hubState.v_BN_N)},
+                  {"sigma_BN", toJson(s.hubState.sigma_BN)},
+                  {"omega_BN_B", toJson(s.hubState.omega_BN_B)}};
+  s.forEachList([&](const auto& list) {
+    using Entry = typename std::decay_t<decltype(list)>::value_type;
+    j[Entry::Type::kListName] = listJson(list);
+  });
+  j["energy"] = driftJson(c.initial().totalEnergy, c.last().totalEnergy, c.energy);
+  j["angular_momentum_N"] =
+      driftJson(c.initial().angularMomentum_N, c.last().angularMomentum_N, c.angularMomentum);
+  if (s.mu > 0) {
+    j["rotational_energy"] =
+        driftJson(c.initial().rotationalEnergy, c.last().rotationalEnergy, c.rotationalEnergy);
+    j["rotational_angular_momentum_N"] =
+        driftJson(c.initial().rotationalAngularMomentum_N, c.last().rotationalAngularMomentum_N,
+                  c.rotationalAngularMomentum);
+    j["orbital_energy"] =
+        driftJson(c.initial().orbitalEnergy, c.last().orbitalEnergy, c.orbitalEnergy);
+    j["orbital_angular_momentum_N"] =
+        driftJson(c.initial().orbitalAngularMomentum_N, c.last().orbitalAngularMomentum_N,
+                  c.orbitalAngularMomentum);
+  }
+  j["outputs"] = Json{{"csv", r.outPath.empty() ? Json(nullptr) : Json(r.outPath)},
+                      {"final", r.finalPath.empty() ? Json(nullptr) : Json(r.finalPath)}};
+  return j;
+}
+
+}  // namespace backsub::cli

@@ -1,0 +1,49 @@
+#pragma once
+// What `simulate` reports: the run's numbers, and their human and JSON forms.
+
+#include <iosfwd>
+#include <string>
+
+#include <backsub/integrators.h>
+#include <backsub/scenario.h>
+
+#include "json_text.h"
+
+namespace backsub::cli {
+
+// How far a conserved quantity moved from its initial value, relative to it (absolute when the
+// initial value is zero), at the end and at worst over the output samples.
+struct Drift {
+  double relative = 0;
+  double maxRelative = 0;
+};
+
+class ConservationTracker {
+ public:
+  void add(const Diagnostics& d);  // the first sample is the reference
+  const Diagnostics& initial() const { return initial_; }
+  const Diagnostics& last() const { return last_; }
+  Drift energy, angularMomentum, rotationalEnergy, rotationalAngularMomentum, orbitalEnergy,
+      orbitalAngularMomentum;
+
+ private:
+  bool started_ = false;
+  Diagnostics initial_, last_;
+};
+
+struct SimulationReport {
+  std::string scenarioName;
+  Method method = Method::kBackSubstitution;
+  Scenario finalScenario;  // the input with the final state as its initial state
+  IntegrationStats stats;
+  double wallTime = 0;    // seconds spent in integrate(), output writing included
+  double outputTime = 0;  // of which in the output callback (diagnostics, CSV, progress)
+  double finalTime = 0;
+  ConservationTracker conservation;
+  std::string outPath, finalPath;
+};
+
+void printReport(const SimulationReport& report, std::ostream& out);
+Json reportJson(const SimulationReport& report);
+
+}  // namespace backsub::cli

@@ -1,0 +1,187 @@
+// `backsub simulate`: every input is checked before any output file exists; outputs are written
+// under temporary names and renamed only after the whole run succeeded.
+
+#include <charconv>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <stdexcept>
+
+#include "cli.h"
+#include "input.h"
+#include "output_file.h"
+#include "progress.h"
+#include "report.h"
+
+namespace backsub::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+volatile std::sig_atomic_t gInterrupted = 0;
+extern "C" void onInterrupt(int) { gInterrupted = 1; }
+
+// Ctrl-C stops the integration at the next output so that the temporary files are removed.
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    gInterrupted = 0;
+    previousInt_ = std::signal(SIGINT, onInterrupt);
+    previousTerm_ = std::signal(SIGTERM, onInterrupt);
+  }
+  ~InterruptGuard() {
+    std::signal(SIGINT, previousInt_);
+    std::signal(SIGTERM, previousTerm_);
+  }
+
+ private:
+  void (*previousInt_)(int);
+  void (*previousTerm_)(int);
+};
+
+bool samePath(const std::string& a, const std::string& b) {
+  std::error_code ea, eb;
+  const auto ca = std::filesystem::weakly_canonical(a, ea);
+  const auto cb = std::filesystem::weakly_canonical(b, eb);
+  return (ea || eb) ? a == b : ca == cb;
+}
+
+void checkOutputPaths(const Options& o) {
+  for (const auto& [option, path] : {std::pair<const char*, const std::string&>{"--out", o.outPath},
+                                     {"--final", o.finalPath}}) {
+    std::error_code ec;
+    if (!path.empty() && std::filesystem::is_directory(path, ec)) {
+      throw UsageError(std::string(option) + ": '" + path + "' is a directory");
+    }
+  }
+  if (!o.outPath.empty() && !o.finalPath.empty() && samePath(o.outPath, o.finalPath)) {
+    throw UsageError("--out and --final name the same file '" + o.outPath + "'");
+  }
+  // --final may replace the scenario (to continue in place), a CSV may not.
+  if (!o.outPath.empty() && !o.scenarioPath.empty() && o.scenarioPath != "-" &&
+      samePath(o.outPath, o.scenarioPath)) {
+    throw UsageError("--out would overwrite the scenario file '" + o.outPath + "'");
+  }
+}
+
+std::vector<std::string> csvColumns(const Scenario& s, const Spacecraft& sc) {
+  std::vector<std::string> state(sc.stateSize());
+  const char* hub[] = {"r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B"};
+  for (std::size_t i = 0; i < 12; ++i) state[i] = std::string(hub[i / 3]) + "_" + std::to_string(i % 3);
+  for (const CoordinateSlot& slot : coordinateSlots(s, sc)) {
+    const std::string prefix =
+        std::string(slot.listName) + "_" + std::to_string(slot.index) + "_" + slot.name;
+    state[slot.offset] = prefix;
+    state[slot.rateOffset] = prefix + "_dot";
+  }
+  std::vector<std::string> columns{"t"};
+  columns.insert(columns.end(), state.begin(), state.end());
+  for (const char* prefix : {"", "rotational_", "orbital_"}) {
+    columns.push_back(std::string(prefix) + (*prefix ? "energy" : "total_energy"));
+    for (int i = 0; i < 3; ++i) columns.push_back(std::string(prefix) + "H_N_" + std::to_string(i));
+  }
+  return columns;
+}
+
+// Shortest round-trip form: exact, and about half the size of "%.17g".
+void appendNumber(std::string* line, double v) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  if (!line->empty()) line->push_back(',');
+  line->append(buf, end);
+}
+
+std::string csvRow(double t, const Eigen::VectorXd& x, const Diagnostics& d) {
+  std::string line;
+  appendNumber(&line, t);
+  for (Eigen::Index i = 0; i < x.size(); ++i) appendNumber(&line, x(i));
+  const std::pair<double, const Vec3*> groups[] = {
+      {d.totalEnergy, &d.angularMomentum_N},
+      {d.rotationalEnergy, &d.rotationalAngularMomentum_N},
+      {d.orbitalEnergy, &d.orbitalAngularMomentum_N}};
+  for (const auto& [energy, h] : groups) {
+    appendNumber(&line, energy);
+    for (int i = 0; i < 3; ++i) appendNumber(&line, (*h)(i));
+  }
+  line.push_back('\n');
+  return line;
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string line;
+  for (const auto& item : items) line += (line.empty() ? "" : ",") + item;
+  return line + "\n";
+}
+
+}  // namespace
+
+int runSimulate(const Options& o) {
+  // 1. Everything that can be wrong with the input, before any file is created.
+  const Input input = loadInput(o.scenarioPath);
+  checkOutputPaths(o);
+  const Scenario& scenario = input.scenario;
+  const std::unique_ptr<Spacecraft> sc = buildSpacecraft(scenario);
+  Eigen::VectorXd x = initialState(scenario, *sc);
+
+  // 2. Outputs under temporary names; their destructors remove them if anything below throws.
+  std::optional<AtomicOutputFile> csv, final;
+  if (!o.outPath.empty()) {
+    csv.emplace(o.outPath);
+    csv->write(join(csvColumns(scenario, *sc)));
+  }
+  if (!o.finalPath.empty()) final.emplace(o.finalPath);
+
+  // 3. The run.
+  SimulationReport report;
+  report.scenarioName = input.name;
+  report.method = o.method;
+  report.outPath = o.outPath;
+  report.finalPath = o.finalPath;
+  const SimulationSettings& sim = scenario.simulation;
+  const InterruptGuard interruptGuard;
+  Clock::duration outputTime{};
+  {
+    ProgressBar progress(sim.duration);
+    const OutputCallback onOutput = [&](double t, const Eigen::VectorXd& state) {
+      const auto start = Clock::now();
+      if (!state.allFinite()) {
+        throw std::runtime_error("the simulation diverged: non-finite state at t = " +
+                                 std::to_string(t) + " s");
+      }
+      const Diagnostics d = sc->diagnostics(state);
+      report.conservation.add(d);
+      if (csv) csv->write(csvRow(t, state, d));
+      report.finalTime = t;
+      progress.update(t);
+      outputTime += Clock::now() - start;
+      return gInterrupted == 0;
+    };
+    const auto start = Clock::now();
+    report.stats = integrate(*sc, o.method, sim.integrator, sim.duration, sim.outputEvery, &x, onOutput);
+    report.wallTime = std::chrono::duration<double>(Clock::now() - start).count();
+  }
+  report.outputTime = std::chrono::duration<double>(outputTime).count();
+  if (gInterrupted) throw std::runtime_error("interrupted; no output written");
+  if (!x.allFinite()) throw std::runtime_error("the simulation diverged: non-finite final state");
+
+  // 4. Outputs complete: close both before renaming either, so a write error leaves neither.
+  report.finalScenario = scenario;
+  setInitialState(&report.finalScenario, *sc, x);
+  if (final) final->write(scenarioToJson(report.finalScenario));
+  if (csv) csv->close();
+  if (final) final->close();
+  if (csv) csv->commit();
+  if (final) final->commit();
+
+  if (o.json) {
+    std::cout << toJsonText(reportJson(report), NumberFormat::kShortest);
+  } else {
+    printReport(report, std::cout);
+  }
+  std::cout.flush();
+  return std::cout ? 0 : 1;
+}
+
+}  // namespace backsub::cli

@@ -1,0 +1,116 @@
+#pragma once
+// Scenario files (SPEC section 4): a hub, lists of generated effectors, loads, gravity and
+// simulation settings. Everything here is generic over gen::EffectorTypes, so a newly generated
+// effector type is read, validated, written and built without touching this code.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <vector>
+
+#include <backsub/errors.h>
+#include <backsub/integrators.h>
+#include <backsub/spacecraft.h>
+
+namespace backsub {
+
+// One effector of generated type T with its initial coordinates and rates.
+template <template <typename> class T>
+struct EffectorState {
+  using Type = T<double>;
+  typename Type::Params params;
+  typename Type::Coords q = Type::Coords::Zero();
+  typename Type::Coords qDot = Type::Coords::Zero();
+};
+
+namespace detail {
+template <typename List>
+struct EffectorListsFor;
+template <template <typename> class... Ts>
+struct EffectorListsFor<gen::EffectorTypeList<Ts...>> {
+  using type = std::tuple<std::vector<EffectorState<Ts>>...>;
+};
+}  // namespace detail
+
+// One std::vector<EffectorState<T>> per generated type, in gen::EffectorTypes order.
+using EffectorLists = typename detail::EffectorListsFor<gen::EffectorTypes>::type;
+
+struct SimulationSettings {
+  // kind ("rk4" / "rkf45"), dt, relTol, absTol. Defaults apply to fields a file omits.
+  IntegratorSettings integrator{IntegratorSettings::Kind::kRK4, 0.01, 1e-10, 1e-12};
+  double duration = 10.0;
+  int outputEvery = 1;
+};
+
+struct Scenario {
+  HubParams hub;
+  HubState hubState;
+  EffectorLists effectors;
+  Vec3 force_B = Vec3::Zero();   // "external"
+  Vec3 torque_B = Vec3::Zero();
+  double mu = 0;                 // "gravity"; 0 = off (the section is then omitted on write)
+  SimulationSettings simulation;
+
+  template <template <typename> class T>
+  std::vector<EffectorState<T>>& list() {
+    return std::get<std::vector<EffectorState<T>>>(effectors);
+  }
+  template <template <typename> class T>
+  const std::vector<EffectorState<T>>& list() const {
+    return std::get<std::vector<EffectorState<T>>>(effectors);
+  }
+  // Calls f(list) for every type's std::vector<EffectorState<T>>, in gen::EffectorTypes order.
+  template <typename F>
+  void forEachList(F&& f) {
+    std::apply([&](auto&... lists) { (f(lists), ...); }, effectors);
+  }
+  template <typename F>
+  void forEachList(F&& f) const {
+    std::apply([&](const auto&... lists) { (f(lists), ...); }, effectors);
+  }
+};
+
+// Parses and validates scenario JSON. Every problem throws InputError with one line that starts
+// with the field path ("hinged_rigid_bodies[1].dcm_HB: ..."); `source` names the text in
+// messages that concern the whole document (parse errors, empty input).
+Scenario parseScenario(std::string_view text, const std::string& source = "<string>");
+// Reads and parses a file; a missing or unreadable file is an InputError too.
+Scenario loadScenario(const std::string& path);
+// The value rules of SPEC section 4 (positive masses, inertia, unit vectors, rotations,
+// simulation settings). parseScenario calls it; call it for scenarios built in code.
+void validateScenario(const Scenario& scenario);
+
+// The scenario in the file format. Numbers are written in the shortest form that reads back
+// to the same double, so a run continued from a written state reproduces exactly.
+std::string scenarioToJson(const Scenario& scenario);
+// Shortest round-trip decimal form of a finite double ("0.1", "750", "1e-05").
+std::string formatRoundTrip(double value);
+// printf "%.17g": the fixed 17 significant digits SPEC section 5 asks of `derivatives`.
+std::string format17(double value);
+
+// A Spacecraft with the scenario's hub, effectors (list order), external loads and gravity.
+std::unique_ptr<Spacecraft> buildSpacecraft(const Scenario& scenario);
+// The state vector (layout of spacecraft.h) of the scenario's initial state.
+Eigen::VectorXd initialState(const Scenario& scenario, const Spacecraft& sc);
+// Writes state x (of sc built from this scenario) back as the scenario's initial state.
+void setInitialState(Scenario* scenario, const Spacecraft& sc, const Eigen::VectorXd& x);
+
+// Where one effector coordinate lives in the state vector, for generic output code.
+struct CoordinateSlot {
+  const char* listName;    // the type's kListName, e.g. "hinged_rigid_bodies"
+  std::size_t index;       // effector index within its list
+  const char* name;        // kCoordNames entry, e.g. "theta"
+  std::size_t offset;      // state index of the coordinate
+  std::size_t rateOffset;  // state index of its rate (and, in xDot, of its second derivative)
+};
+// Every coordinate of the scenario, in state-vector order.
+std::vector<CoordinateSlot> coordinateSlots(const Scenario& scenario, const Spacecraft& sc);
+// kListName of every generated type, in gen::EffectorTypes order.
+std::vector<const char*> effectorListNames();
+// Number of effectors in the list named listName (0 for an unknown name).
+std::size_t effectorCount(const Scenario& scenario, std::string_view listName);
+
+}  // namespace backsub

@@ -1,0 +1,154 @@
+#include "scenario_json_text.h"
+
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+#include <vector>
+
+#include <backsub/errors.h>
+
+namespace backsub::detail {
+namespace {
+
+using nlohmann::json;
+
+bool isTokenChar(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.';
+}
+
+bool isNonFiniteToken(const std::string& token) {
+  static const std::set<std::string> words = {"NaN",  "-NaN",  "nan",  "-nan",  "Infinity",
+                                              "-Infinity", "+Infinity", "inf", "-inf", "+inf"};
+  if (words.count(token)) return true;
+  const char first = token[0];
+  if (!(std::isdigit(static_cast<unsigned char>(first)) || first == '-')) return false;
+  errno = 0;
+  char* end = nullptr;
+  const double value = std::strtod(token.c_str(), &end);
+  return end == token.c_str() + token.size() && std::isinf(value);
+}
+
+// Replaces non-finite number tokens outside strings by the marker string. Returns false (and
+// leaves *out alone) when there is none, so parse errors keep the user's line and column.
+bool markNonFinite(std::string_view text, std::string* out) {
+  std::string result;
+  result.reserve(text.size() + 32);
+  bool changed = false;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const char c = text[i];
+    if (c == '"') {  // copy a string literal verbatim, escapes included
+      std::size_t j = i + 1;
+      while (j < text.size() && text[j] != '"') j += (text[j] == '\\') ? 2 : 1;
+      j = std::min(j + 1, text.size());
+      result.append(text.substr(i, j - i));
+      i = j;
+    } else if (isTokenChar(c)) {
+      std::size_t j = i;
+      while (j < text.size() && isTokenChar(text[j])) ++j;
+      const std::string token(text.substr(i, j - i));
+      if (isNonFiniteToken(token)) {
+        result += "\"\\u0001non-finite number\"";
+        changed = true;
+      } else {
+        result += token;
+      }
+      i = j;
+    } else {
+      result += c;
+      ++i;
+    }
+  }
+  if (changed) *out = std::move(result);
+  return changed;
+}
+
+// Tracks where the parser is, to name the path of a duplicated key.
+class DuplicateKeyCheck {
+ public:
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        frames_.push_back(Frame{true, {}, {}, 0});
+        break;
+      case json::parse_event_t::array_start:
+        frames_.push_back(Frame{false, {}, {}, 0});
+        break;
+      case json::parse_event_t::key: {
+        Frame& top = frames_.back();
+        top.key = parsed.get<std::string>();
+        if (!top.keys.insert(top.key).second) {
+          throw InputError(path() + ": duplicate field");
+        }
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        frames_.pop_back();
+        valueDone();
+        break;
+      case json::parse_event_t::value:
+        valueDone();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool isObject;
+    std::set<std::string> keys;
+    std::string key;    // current key (objects)
+    std::size_t index;  // current element (arrays)
+  };
+
+  void valueDone() {
+    if (!frames_.empty() && !frames_.back().isObject) ++frames_.back().index;
+  }
+
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) {
+      if (f.isObject) {
+        p += (p.empty() ? "" : ".") + f.key;
+      } else {
+        p += "[" + std::to_string(f.index) + "]";
+      }
+    }
+    return p;
+  }
+
+  std::vector<Frame> frames_;
+};
+
+std::string oneLine(std::string s) {
+  for (char& c : s) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return s;
+}
+
+}  // namespace
+
+json parseDocument(std::string_view text, const std::string& source) {
+  if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
+    throw InputError(source + ": empty scenario file");
+  }
+  std::string marked;
+  const std::string_view input = markNonFinite(text, &marked) ? std::string_view(marked) : text;
+  try {
+    return json::parse(input.begin(), input.end(), DuplicateKeyCheck{});
+  } catch (const json::exception& e) {
+    // nlohmann's message reads "[json.exception.parse_error.101] parse error at line 3, ...".
+    std::string what = e.what();
+    const std::size_t bracket = what.find("] ");
+    if (what.rfind("[json.exception.", 0) == 0 && bracket != std::string::npos) {
+      what = what.substr(bracket + 2);
+    }
+    throw InputError(source + ": invalid JSON: " + oneLine(what));
+  }
+}
+
+}  // namespace backsub::detail

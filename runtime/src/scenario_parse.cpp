@@ -1,0 +1,286 @@
+// Scenario JSON -> Scenario: structure, field names, shapes and number types. The value rules
+// (positive mass, rotations, ...) are in scenario_validate.cpp.
+
+#include <algorithm>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <backsub/scenario.h>
+
+#include "scenario_json_text.h"
+
+namespace backsub {
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void fail(const std::string& path, const std::string& why) {
+  throw InputError(path + ": " + why);
+}
+
+std::string join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+const char* kindOf(const json& j) {
+  switch (j.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::boolean: return "a boolean";
+    case json::value_t::string: return "a string";
+    case json::value_t::array: return "an array";
+    case json::value_t::object: return "an object";
+    default: return "a number";
+  }
+}
+
+// Reasons are phrased so that "path: reason" reads as one sentence.
+std::string notANumber(const json& j) {
+  if (j.is_string() && j.get_ref<const std::string&>() == detail::nonFiniteMarker()) {
+    return "must be a finite number";
+  }
+  return std::string("must be a number, not ") + kindOf(j);
+}
+
+double readNumber(const json& j, const std::string& path) {
+  if (!j.is_number()) fail(path, notANumber(j));
+  const double value = j.get<double>();
+  if (!std::isfinite(value)) fail(path, "must be a finite number");
+  return value;
+}
+
+void read(const json& j, const std::string& path, double& out) { out = readNumber(j, path); }
+
+void read(const json& j, const std::string& path, Vec3& out) {
+  if (!j.is_array() || j.size() != 3) fail(path, "must be an array of 3 numbers");
+  for (int i = 0; i < 3; ++i) {
+    const json& e = j[static_cast<std::size_t>(i)];
+    if (!e.is_number() || !std::isfinite(e.get<double>())) {
+      fail(path, "element [" + std::to_string(i) + "] " + notANumber(e));
+    }
+    out(i) = e.get<double>();
+  }
+}
+
+void read(const json& j, const std::string& path, Mat3& out) {
+  const char* shape = "must be a 3x3 matrix: an array of 3 rows, each an array of 3 numbers";
+  if (!j.is_array() || j.size() != 3) fail(path, shape);
+  for (std::size_t r = 0; r < 3; ++r) {
+    const json& row = j[r];
+    if (!row.is_array() || row.size() != 3) fail(path, shape);
+    for (std::size_t c = 0; c < 3; ++c) {
+      const json& e = row[c];
+      if (!e.is_number() || !std::isfinite(e.get<double>())) {
+        fail(path, "element [" + std::to_string(r) + "][" + std::to_string(c) + "] " +
+                       notANumber(e));
+      }
+      out(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = e.get<double>();
+    }
+  }
+}
+
+// An object whose fields are all known in advance: unknown names are reported before missing
+// ones, because a misspelt name produces both and the unknown one points at the typo.
+class Fields {
+ public:
+  Fields(const json& j, std::string path) : j_(j), path_(std::move(path)) {
+    if (!j_.is_object()) fail(path_.empty() ? "scenario" : path_,
+                              std::string("must be an object, not ") + kindOf(j_));
+  }
+  void allow(const std::string& name) { known_.push_back(name); }
+  void rejectUnknown() const {
+    for (const auto& item : j_.items()) {
+      if (std::find(known_.begin(), known_.end(), item.key()) == known_.end()) {
+        std::string list;
+        for (const auto& k : known_) list += (list.empty() ? "" : ", ") + k;
+        fail(join(path_, item.key()), "unknown field (expected one of: " + list + ")");
+      }
+    }
+  }
+  const json* find(const std::string& name) const {
+    auto it = j_.find(name);
+    return it == j_.end() ? nullptr : &*it;
+  }
+  const json& require(const std::string& name) const {
+    const json* v = find(name);
+    if (!v) fail(join(path_, name), "missing field");
+    return *v;
+  }
+  std::string pathOf(const std::string& name) const { return join(path_, name); }
+
+ private:
+  const json& j_;
+  std::string path_;
+  std::vector<std::string> known_;
+};
+
+// Every parameter visitParams names is a required field.
+template <typename Type, typename Params>
+void declareParams(Fields& fields, Params& params) {
+  Type::visitParams(params, [&](const char* name, gen::ParamRule, auto&) { fields.allow(name); });
+}
+
+template <typename Type, typename Params>
+void readParams(const Fields& fields, Params& params) {
+  Type::visitParams(params, [&](const char* name, gen::ParamRule, auto& member) {
+    read(fields.require(name), fields.pathOf(name), member);
+  });
+}
+
+constexpr const char* kHubStateNames[] = {"r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B"};
+
+void readHub(const json& j, Scenario* s) {
+  using Hub = gen::Hub<double>;
+  Fields fields(j, "hub");
+  declareParams<Hub>(fields, s->hub);
+  for (const char* name : kHubStateNames) fields.allow(name);
+  fields.rejectUnknown();
+  readParams<Hub>(fields, s->hub);
+  Vec3* state[] = {&s->hubState.r_BN_N, &s->hubState.v_BN_N, &s->hubState.sigma_BN,
+                   &s->hubState.omega_BN_B};
+  for (int i = 0; i < 4; ++i) {
+    read(fields.require(kHubStateNames[i]), fields.pathOf(kHubStateNames[i]), *state[i]);
+  }
+}
+
+template <template <typename> class T>
+void readEffectorList(const json& j, std::vector<EffectorState<T>>* list) {
+  using Type = T<double>;
+  const std::string listName = Type::kListName;
+  if (!j.is_array()) fail(listName, std::string("must be an array of objects, not ") + kindOf(j));
+  list->clear();
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    EffectorState<T> e;
+    Fields fields(j[i], listName + "[" + std::to_string(i) + "]");
+    declareParams<Type>(fields, e.params);
+    for (const char* coord : Type::kCoordNames) {
+      fields.allow(coord);
+      fields.allow(std::string(coord) + "_dot");
+    }
+    fields.rejectUnknown();
+    readParams<Type>(fields, e.params);
+    for (int c = 0; c < Type::kNumCoords; ++c) {
+      const std::string coord = Type::kCoordNames[static_cast<std::size_t>(c)];
+      const std::string rate = coord + "_dot";
+      e.q(c) = readNumber(fields.require(coord), fields.pathOf(coord));
+      e.qDot(c) = readNumber(fields.require(rate), fields.pathOf(rate));
+    }
+    list->push_back(e);
+  }
+}
+
+void readExternal(const json& j, Scenario* s) {
+  Fields fields(j, "external");
+  fields.allow("force_B");
+  fields.allow("torque_B");
+  fields.rejectUnknown();
+  if (const json* f = fields.find("force_B")) read(*f, fields.pathOf("force_B"), s->force_B);
+  if (const json* t = fields.find("torque_B")) read(*t, fields.pathOf("torque_B"), s->torque_B);
+}
+
+void readGravity(const json& j, Scenario* s) {
+  Fields fields(j, "gravity");
+  fields.allow("mu");
+  fields.rejectUnknown();
+  s->mu = readNumber(fields.require("mu"), fields.pathOf("mu"));
+}
+
+void readSimulation(const json& j, Scenario* s) {
+  Fields fields(j, "simulation");
+  for (const char* name : {"integrator", "dt", "duration", "output_every", "rel_tol", "abs_tol"}) {
+    fields.allow(name);
+  }
+  fields.rejectUnknown();
+  SimulationSettings& sim = s->simulation;
+  if (const json* integrator = fields.find("integrator")) {
+    const std::string path = fields.pathOf("integrator");
+    if (!integrator->is_string()) {
+      fail(path, std::string("must be \"rk4\" or \"rkf45\", not ") + kindOf(*integrator));
+    }
+    const std::string& name = integrator->get_ref<const std::string&>();
+    if (name == "rk4") {
+      sim.integrator.kind = IntegratorSettings::Kind::kRK4;
+    } else if (name == "rkf45") {
+      sim.integrator.kind = IntegratorSettings::Kind::kRKF45;
+    } else {
+      fail(path, "unknown integrator \"" + name + "\" (expected \"rk4\" or \"rkf45\")");
+    }
+  }
+  sim.integrator.dt = readNumber(fields.require("dt"), fields.pathOf("dt"));
+  sim.duration = readNumber(fields.require("duration"), fields.pathOf("duration"));
+  if (const json* every = fields.find("output_every")) {
+    const std::string path = fields.pathOf("output_every");
+    const double n = readNumber(*every, path);
+    if (n != std::floor(n)) fail(path, "must be an integer >= 1");
+    if (n > INT_MAX) fail(path, "must be at most " + std::to_string(INT_MAX));
+    sim.outputEvery = n < INT_MIN ? INT_MIN : static_cast<int>(n);
+  }
+  if (const json* tol = fields.find("rel_tol")) {
+    sim.integrator.relTol = readNumber(*tol, fields.pathOf("rel_tol"));
+  }
+  if (const json* tol = fields.find("abs_tol")) {
+    sim.integrator.absTol = readNumber(*tol, fields.pathOf("abs_tol"));
+  }
+}
+
+Scenario readScenario(const json& doc, const std::string& source) {
+  if (!doc.is_object()) {
+    fail(source, std::string("a scenario must be a JSON object, not ") + kindOf(doc));
+  }
+  Scenario s;
+  Fields fields(doc, "");
+  fields.allow("hub");
+  for (const char* name : effectorListNames()) fields.allow(name);
+  for (const char* name : {"external", "gravity", "simulation"}) fields.allow(name);
+  fields.rejectUnknown();
+  readHub(fields.require("hub"), &s);
+  s.forEachList([&](auto& list) {
+    using Entry = typename std::decay_t<decltype(list)>::value_type;
+    if (const json* j = fields.find(Entry::Type::kListName)) readEffectorList(*j, &list);
+  });
+  if (const json* j = fields.find("external")) readExternal(*j, &s);
+  if (const json* j = fields.find("gravity")) readGravity(*j, &s);
+  if (const json* j = fields.find("simulation")) readSimulation(*j, &s);
+  return s;
+}
+
+template <template <typename> class... Ts>
+std::vector<const char*> listNames(gen::EffectorTypeList<Ts...>) {
+  return {Ts<double>::kListName...};
+}
+
+}  // namespace
+
+std::vector<const char*> effectorListNames() { return listNames(gen::EffectorTypes{}); }
+
+std::size_t effectorCount(const Scenario& s, std::string_view listName) {
+  std::size_t count = 0;
+  s.forEachList([&](const auto& list) {
+    using Entry = typename std::decay_t<decltype(list)>::value_type;
+    if (listName == Entry::Type::kListName) count = list.size();
+  });
+  return count;
+}
+
+Scenario parseScenario(std::string_view text, const std::string& source) {
+  Scenario s = readScenario(detail::parseDocument(text, source), source);
+  validateScenario(s);
+  return s;
+}
+
+Scenario loadScenario(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a scenario file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, std::string("cannot open scenario file: ") + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) fail(path, "cannot read scenario file");
+  return parseScenario(text.str(), path);
+}
+
+}  // namespace backsub

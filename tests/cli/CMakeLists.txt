@@ -1,0 +1,28 @@
+# Scenario loader unit tests (in process) and end-to-end tests of the `backsub` command.
+
+add_executable(backsub_scenario_tests test_scenario_loader.cpp test_scenario_generic.cpp)
+target_link_libraries(backsub_scenario_tests PRIVATE backsub::backsub nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+target_compile_definitions(backsub_scenario_tests PRIVATE
+  BACKSUB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+backsub_strict_warnings(backsub_scenario_tests)
+gtest_discover_tests(backsub_scenario_tests TEST_PREFIX "scenario." PROPERTIES TIMEOUT 60)
+
+if(TARGET backsub_cli)
+  add_executable(backsub_cli_tests cli_runner.cpp test_cli_bad_input.cpp test_cli_runs.cpp)
+  target_link_libraries(backsub_cli_tests PRIVATE backsub::backsub nlohmann_json::nlohmann_json
+                        GTest::gtest_main)
+  target_compile_definitions(backsub_cli_tests PRIVATE
+    BACKSUB_EXE="$<TARGET_FILE:backsub_cli>"
+    BACKSUB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(backsub_cli_tests backsub_cli)
+  backsub_strict_warnings(backsub_cli_tests)
+  gtest_discover_tests(backsub_cli_tests TEST_PREFIX "cli." PROPERTIES TIMEOUT 120)
+endif()
+
+# `cmake --build <dir> --target backsub_cli_all` builds just this part of the project.
+add_custom_target(backsub_cli_all)
+add_dependencies(backsub_cli_all backsub_scenario_tests)
+if(TARGET backsub_cli)
+  add_dependencies(backsub_cli_all backsub_cli backsub_cli_tests)
+endif()

@@ -1,0 +1,37 @@
+#pragma once
+// Runs the real backsub binary and inspects what it leaves on disk.
+
+#include <string>
+#include <vector>
+
+namespace backsub::test {
+
+struct RunResult {
+  int exitCode = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs BACKSUB_EXE with args; stdin is `input` (empty: /dev/null).
+RunResult runBacksub(const std::vector<std::string>& args, const std::string& input = "");
+
+// A fresh directory, removed with its contents on destruction.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+  std::string file(const std::string& name) const { return path_ + "/" + name; }
+  std::vector<std::string> entries() const;  // names, sorted, hidden ones included
+
+ private:
+  std::string path_;
+};
+
+std::string readFile(const std::string& path);
+void writeFile(const std::string& path, const std::string& text);
+std::vector<std::string> lines(const std::string& text);
+
+}  // namespace backsub::test
