@@ -25,16 +25,30 @@ struct IntegrationStats {
 };
 
 // Integrates from t = 0 to `duration`; output every `outputEvery`-th step for RK4 (and at the end),
-// every dt for RKF45 (never stepping past an output time).
+// every dt for RKF45 (never stepping past an output time; outputEvery is not used).
+// RK4 takes ceil(duration / dt) steps, the last one shortened to end exactly at `duration`.
+// RKF45 controls the 4th-order error estimate per component against absTol + relTol |x_i| and
+// advances with the 5th-order solution. Throws InputError for invalid settings (naming the
+// scenario field, e.g. "simulation.dt"), std::runtime_error if the state becomes non-finite or
+// the RKF45 step size underflows. An empty `output` is allowed.
 IntegrationStats integrate(const Spacecraft& sc, Method method, const IntegratorSettings& settings,
                            double duration, int outputEvery, Eigen::VectorXd* x,
                            const OutputCallback& output);
 
-// One RK4 step of size h in place (with the shadow-set switch). Allocation-free given workspace.
+// One RK4 step of size h in place (with the shadow-set switch). Allocation-free given workspace
+// (it is resized on first use, or when the state size changes).
 struct RK4Workspace {
   Eigen::VectorXd k1, k2, k3, k4, tmp;
 };
 void rk4Step(const Spacecraft& sc, Method method, double h, Eigen::VectorXd* x, RK4Workspace* ws);
+
+// One attempted RKF45 step of size h: on acceptance (returns true) x advances and gets the
+// shadow-set switch; either way *hNext is the step size the controller proposes next.
+struct RKF45Workspace {
+  Eigen::VectorXd k1, k2, k3, k4, k5, k6, tmp, xNew;
+};
+bool rkf45Step(const Spacecraft& sc, Method method, const IntegratorSettings& settings, double h,
+               Eigen::VectorXd* x, double* hNext, RKF45Workspace* ws);
 
 // s <- -s / (s^T s) when |s| > 1 on the MRP at x[6..9), and nothing else.
 void switchMrpShadowSet(Eigen::VectorXd* x);

@@ -1,0 +1,22 @@
+# GoogleTest suites of the runtime library. Helpers shared with benchmarks live in tests/support.
+set(BACKSUB_TEST_SUPPORT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../support)
+
+function(backsub_runtime_test name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${BACKSUB_TEST_SUPPORT_DIR})
+  target_link_libraries(${name} PRIVATE backsub::backsub GTest::gtest_main)
+  backsub_strict_warnings(${name})
+  # NO_PRETTY_VALUES: ctest names end in the case, e.g. Equivalence.Test/HingedRigidBody.
+  gtest_discover_tests(${name} NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+backsub_runtime_test(runtime_tests
+  test_api.cpp
+  test_analytic.cpp
+  test_conservation.cpp
+  test_equivalence.cpp
+  test_integrators.cpp
+  test_mrp.cpp)
+
+# Its own executable: it replaces the global allocation functions.
+backsub_runtime_test(runtime_no_allocation_test test_no_allocation.cpp)

@@ -1,0 +1,159 @@
+// Output schedules and accuracy of the RK4 and RKF45 drivers.
+#include <gtest/gtest.h>
+
+#include <backsub/errors.h>
+#include <backsub/integrators.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "random_system.h"
+
+namespace backsub {
+namespace {
+
+using namespace testsupport;
+
+// A hub coasting without rotation: r_BN = r0 + v t exactly, so the state at an output tells the
+// time it was really taken at.
+Spacecraft coastingHub(Eigen::VectorXd* x) {
+  HubParams hub;
+  hub.mass = 100;
+  hub.I_Bc_B = Vec3(10, 20, 25).asDiagonal();
+  Spacecraft sc(hub);
+  HubState s;
+  s.r_BN_N = Vec3(1, 2, 3);
+  s.v_BN_N = Vec3(0.5, -0.25, 2.0);
+  *x = sc.packHubState(s);
+  return sc;
+}
+
+TEST(RK4, OutputsEveryNthStepAndAtTheEnd) {
+  Eigen::VectorXd x;
+  const Spacecraft sc = coastingHub(&x);
+  const Eigen::VectorXd x0 = x;
+  IntegratorSettings settings;
+  settings.dt = 0.1;
+  std::vector<double> times;
+  const IntegrationStats stats = integrate(sc, Method::kBackSubstitution, settings, 1.05, 3, &x,
+                                           [&](double t, const Eigen::VectorXd& y) {
+                                             times.push_back(t);
+                                             const Vec3 r = x0.head<3>() + t * x0.segment<3>(3);
+                                             EXPECT_LT((y.head<3>() - r).norm(), 1e-12);
+                                             return true;
+                                           });
+  // 11 steps (the last one 0.05 s): outputs at 0, steps 3, 6, 9 and the final step.
+  EXPECT_EQ(stats.steps, 11);
+  EXPECT_EQ(stats.derivativeCalls, 44);
+  ASSERT_EQ(times.size(), 5u);
+  EXPECT_EQ(times[0], 0.0);
+  EXPECT_DOUBLE_EQ(times[1], 0.3);
+  EXPECT_DOUBLE_EQ(times[3], 0.9);
+  EXPECT_EQ(times[4], 1.05);
+}
+
+TEST(RK4, StopsWhenTheCallbackSaysSo) {
+  Eigen::VectorXd x;
+  const Spacecraft sc = coastingHub(&x);
+  IntegratorSettings settings;
+  int calls = 0;
+  const IntegrationStats stats = integrate(sc, Method::kBackSubstitution, settings, 1.0, 10, &x,
+                                           [&](double, const Eigen::VectorXd&) { return ++calls < 3; });
+  EXPECT_EQ(calls, 3);
+  EXPECT_EQ(stats.steps, 20);
+}
+
+TEST(RK4, FourthOrderConvergence) {
+  // Torque-free asymmetric hub: compare against a much finer run.
+  HubParams hub;
+  hub.mass = 100;
+  hub.r_BcB_B = Vec3(0.1, 0.2, 0.3);
+  hub.I_Bc_B = Vec3(10, 20, 25).asDiagonal();
+  const Spacecraft sc(hub);
+  HubState s;
+  s.omega_BN_B = Vec3(1.0, 2.0, -1.5);
+  auto finalState = [&](double dt) {
+    Eigen::VectorXd x = sc.packHubState(s);
+    IntegratorSettings settings;
+    settings.dt = dt;
+    integrate(sc, Method::kBackSubstitution, settings, 2.0, 1000000, &x, nullptr);
+    return x;
+  };
+  const Eigen::VectorXd reference = finalState(1e-4);
+  const double coarse = (finalState(0.02) - reference).norm();
+  const double fine = (finalState(0.01) - reference).norm();
+  EXPECT_NEAR(coarse / fine, 16.0, 2.0);
+}
+
+TEST(RKF45, LandsExactlyOnEveryOutputTime) {
+  Eigen::VectorXd x;
+  const Spacecraft sc = coastingHub(&x);
+  const Eigen::VectorXd x0 = x;
+  IntegratorSettings settings;
+  settings.kind = IntegratorSettings::Kind::kRKF45;
+  settings.dt = 0.25;
+  std::vector<double> times;
+  integrate(sc, Method::kBackSubstitution, settings, 2.1, 7, &x, [&](double t, const Eigen::VectorXd& y) {
+    times.push_back(t);
+    EXPECT_LT((y.head<3>() - x0.head<3>() - t * x0.segment<3>(3)).norm(), 1e-12) << "t = " << t;
+    return true;
+  });
+  ASSERT_EQ(times.size(), 10u);  // 0, 0.25, ..., 2.0, 2.1
+  for (std::size_t k = 0; k + 1 < times.size(); ++k) EXPECT_EQ(times[k], 0.25 * double(k));
+  EXPECT_EQ(times.back(), 2.1);
+}
+
+TEST(RKF45, MatchesAFineRK4Reference) {
+  HubParams hub;
+  hub.mass = 100;
+  hub.r_BcB_B = Vec3(0.1, 0.2, 0.3);
+  hub.I_Bc_B = Vec3(10, 20, 25).asDiagonal();
+  Spacecraft sc(hub);
+  Rng rng(6);
+  forEachEffectorType([&](auto tag) {
+    sc.add(tag, randomParams<typename decltype(tag)::Effector>(rng, plausibleRanges()));
+  });
+  const Eigen::VectorXd x0 = randomState(sc, rng);
+  Eigen::VectorXd reference = x0;
+  IntegratorSettings rk4;
+  rk4.dt = 1e-4;
+  integrate(sc, Method::kBackSubstitution, rk4, 3.0, 1000000, &reference, nullptr);
+
+  Eigen::VectorXd x = x0;
+  IntegratorSettings settings;
+  settings.kind = IntegratorSettings::Kind::kRKF45;
+  settings.dt = 0.5;
+  settings.relTol = 1e-9;
+  settings.absTol = 1e-9;
+  const IntegrationStats stats = integrate(sc, Method::kBackSubstitution, settings, 3.0, 1, &x, nullptr);
+  EXPECT_LT((x - reference).norm(), 1e-6 * reference.norm());
+  EXPECT_GT(stats.steps, 6);
+  EXPECT_LT(stats.steps, 3000) << "adaptive steps should be far longer than the reference's";
+  EXPECT_EQ(stats.derivativeCalls, 6 * (stats.steps + stats.rejectedSteps));
+}
+
+TEST(Integrate, RejectsInvalidSettingsNamingTheField) {
+  Eigen::VectorXd x;
+  const Spacecraft sc = coastingHub(&x);
+  auto messageOf = [&](IntegratorSettings s, double duration, int every) -> std::string {
+    try {
+      integrate(sc, Method::kBackSubstitution, s, duration, every, &x, nullptr);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  IntegratorSettings s;
+  s.dt = 0;
+  EXPECT_EQ(messageOf(s, 1.0, 1).rfind("simulation.dt: ", 0), 0u);
+  s.dt = 0.1;
+  EXPECT_EQ(messageOf(s, -1.0, 1).rfind("simulation.duration: ", 0), 0u);
+  EXPECT_EQ(messageOf(s, 1.0, 0).rfind("simulation.output_every: ", 0), 0u);
+  s.kind = IntegratorSettings::Kind::kRKF45;
+  s.relTol = -1;
+  EXPECT_EQ(messageOf(s, 1.0, 1).rfind("simulation.rel_tol: ", 0), 0u);
+}
+
+}  // namespace
+}  // namespace backsub

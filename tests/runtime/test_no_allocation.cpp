@@ -1,0 +1,154 @@
+// The back-substitution derivative path and rk4Step never touch the heap. Global operator new is
+// replaced by a counting version for this executable only.
+#include <gtest/gtest.h>
+
+#include <backsub/integrators.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "random_system.h"
+
+// Two counters: operator new (std containers, std::function, ...) and the C allocator, which Eigen
+// calls directly for dynamic matrices. The malloc family is interposed for the whole process and
+// forwards to glibc's own entry points.
+namespace {
+std::atomic<long> gNewCalls{0};
+std::atomic<long> gMallocCalls{0};
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t n, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+void __libc_free(void* p);
+
+void* malloc(std::size_t size) noexcept {
+  ++gMallocCalls;
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) noexcept {
+  ++gMallocCalls;
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) noexcept {
+  ++gMallocCalls;
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  ++gMallocCalls;
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  ++gMallocCalls;
+  *out = __libc_memalign(alignment, size);
+  return *out ? 0 : 12;  // ENOMEM
+}
+void free(void* p) noexcept { __libc_free(p); }
+}
+
+namespace {
+void* countedAllocate(std::size_t size, std::size_t alignment) {
+  ++gNewCalls;
+  if (size == 0) size = 1;
+  void* p = alignment <= alignof(std::max_align_t) ? __libc_malloc(size) : __libc_memalign(alignment, size);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+}  // namespace
+
+void* operator new(std::size_t size) { return countedAllocate(size, 0); }
+void* operator new[](std::size_t size) { return countedAllocate(size, 0); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return countedAllocate(size, 0);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return countedAllocate(size, 0);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new(std::size_t size, std::align_val_t align) {
+  return countedAllocate(size, static_cast<std::size_t>(align));
+}
+void* operator new[](std::size_t size, std::align_val_t align) {
+  return countedAllocate(size, static_cast<std::size_t>(align));
+}
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete[](void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+
+namespace backsub {
+namespace {
+
+using namespace testsupport;
+
+struct Counts {
+  long newCalls, mallocCalls;
+};
+Counts now() { return {gNewCalls.load(), gMallocCalls.load()}; }
+
+// The counters must see what the tests below claim is absent.
+TEST(NoAllocation, CountersSeeHeapAllocations) {
+  Counts before = now();
+  auto* p = new double[16];
+  delete[] p;
+  std::vector<int> v(100);
+  EXPECT_EQ(now().newCalls - before.newCalls, 2);
+  before = now();
+  Eigen::VectorXd big(100);
+  big.setOnes();
+  const Eigen::VectorXd copy = 2.0 * big;
+  EXPECT_EQ(now().mallocCalls - before.mallocCalls, 2);
+  EXPECT_EQ(copy.sum(), 200.0);
+}
+
+// A ten-panel, ten-particle spacecraft (ten of every generated type).
+TEST(NoAllocation, MillionBackSubstitutionDerivativeCalls) {
+  Spacecraft sc = plausibleSpacecraft(countsOfEach(10), 3);
+  sc.setExternalLoads(Vec3(1, 2, 3), Vec3(0.1, 0.2, 0.3));
+  sc.setGravity(3.986004415e14);
+  Eigen::VectorXd x = plausibleState(sc, 4);
+  x.head<3>() = Vec3(7000e3, 0, 0);
+  Eigen::VectorXd xDot(x.size());
+  double checksum = 0;
+  const Counts before = now();
+  for (int i = 0; i < 1000000; ++i) {
+    x(9) = 1e-3 * (i % 7);  // vary the input so nothing is hoisted out of the loop
+    sc.derivatives(x, &xDot, Method::kBackSubstitution);
+    checksum += xDot(15);
+  }
+  EXPECT_EQ(now().newCalls - before.newCalls, 0);
+  EXPECT_EQ(now().mallocCalls - before.mallocCalls, 0);
+  EXPECT_TRUE(std::isfinite(checksum));
+}
+
+TEST(NoAllocation, RK4StepsWithAWarmWorkspace) {
+  const Spacecraft sc = plausibleSpacecraft(countsOfEach(10), 5);
+  Eigen::VectorXd x = plausibleState(sc, 6);
+  RK4Workspace ws;
+  rk4Step(sc, Method::kBackSubstitution, 1e-3, &x, &ws);  // sizes the workspace
+  const Counts before = now();
+  for (int i = 0; i < 10000; ++i) rk4Step(sc, Method::kBackSubstitution, 1e-3, &x, &ws);
+  EXPECT_EQ(now().newCalls - before.newCalls, 0);
+  EXPECT_EQ(now().mallocCalls - before.mallocCalls, 0);
+  EXPECT_TRUE(x.allFinite());
+}
+
+}  // namespace
+}  // namespace backsub
