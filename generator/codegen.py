@@ -57,6 +57,7 @@ def load_models() -> list[Model]:
     for info in sorted(pkgutil.iter_modules(package.__path__), key=lambda i: i.name):
         module = importlib.import_module(f"generator.models.{info.name}")
         model = module.build()
+        model.check()
         model.source = f"generator/models/{info.name}.py"
         models.append(model)
     return sorted(models, key=lambda m: (not m.is_hub, m.order, m.type_name))
@@ -174,7 +175,7 @@ def _render_model(env, model: Model, derivation: kane.Derivation) -> str:
             reduced, {"A", "D"}, args, ["p", "q", "qDot", "omega_BN_B"], printer,
             f"BackSubTerms<Scalar, {n}>", transposes={"C": "B"}))
     params = [{"name": p.name, "type": _CPP_TYPES[p.shape], "zero": _CPP_ZERO[p.shape],
-               "rule": p.rule, "doc": p.doc} for p in model.params]
+               "rule": p.rule, "role": p.role, "doc": p.doc} for p in model.params]
     return env.get_template("effector.h.j2").render(
         model=model, class_name=class_name(model.type_name), num_coords=n, params=params,
         coordinates=model.coordinates, functions=functions,

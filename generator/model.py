@@ -13,6 +13,10 @@ SCALAR, VECTOR3, MATRIX3 = "scalar", "vector3", "matrix3"
 # Validation rules understood by the runtime's scenario loader (see ParamRule in common.h).
 ANY, POSITIVE, NONNEGATIVE, UNIT_VECTOR, ROTATION, INERTIA = (
     "kAny", "kPositive", "kNonNegative", "kUnitVector", "kRotation", "kInertia")
+# What a parameter does to the energy (ParamRole in common.h): a damper only removes energy, an
+# actuator (motor) puts work in. Every parameter of a nonconservative force must have one, so that
+# generic tests can switch them off to check conservation.
+NO_ROLE, DAMPER, ACTUATOR = "kNone", "kDamper", "kActuator"
 
 
 @dataclass
@@ -22,6 +26,7 @@ class Param:
     rule: str
     doc: str
     value: object  # sympy Symbol, 3x1 or 3x3 Matrix of Symbols
+    role: str = NO_ROLE
 
 
 @dataclass
@@ -87,14 +92,14 @@ class Model:
         self.nonconservative: dict[str, sp.Expr] = {}
 
     # --- parameters -------------------------------------------------------------------------
-    def _add(self, name, shape, rule, doc, value):
+    def _add(self, name, shape, rule, doc, value, role=NO_ROLE):
         if any(p.name == name for p in self.params):
             raise ValueError(f"{self.type_name}: parameter {name} declared twice")
-        self.params.append(Param(name, shape, rule, doc, value))
+        self.params.append(Param(name, shape, rule, doc, value, role))
         return value
 
-    def scalar(self, name: str, rule: str = ANY, doc: str = ""):
-        return self._add(name, SCALAR, rule, doc, sp.Symbol(f"p_{name}"))
+    def scalar(self, name: str, rule: str = ANY, doc: str = "", role: str = NO_ROLE):
+        return self._add(name, SCALAR, rule, doc, sp.Symbol(f"p_{name}"), role)
 
     def vector3(self, name: str, rule: str = ANY, doc: str = ""):
         return self._add(name, VECTOR3, rule, doc,
@@ -134,6 +139,22 @@ class Model:
         self.potential += energy
 
     def add_generalized_force(self, coordinate: Coordinate, force: sp.Expr):
-        """A nonconservative internal load (damper, motor) on one coordinate."""
+        """A nonconservative internal load (damper, motor) on one coordinate; its parameters must
+        be declared with role DAMPER or ACTUATOR."""
         self.nonconservative[coordinate.name] = self.nonconservative.get(
             coordinate.name, sp.Integer(0)) + force
+
+    def check(self):
+        """Declaration errors that would otherwise surface as wrong physics."""
+        roles = {p.value: p for p in self.params if p.shape == SCALAR}
+        for name, force in self.nonconservative.items():
+            for symbol in force.free_symbols & set(roles):
+                if roles[symbol].role == NO_ROLE:
+                    raise ValueError(f"{self.type_name}: parameter {roles[symbol].name} appears in "
+                                     f"the nonconservative force on {name} but has no role "
+                                     "(DAMPER or ACTUATOR)")
+        for p in self.params:
+            if p.role != NO_ROLE and not any(p.value in f.free_symbols
+                                             for f in self.nonconservative.values()):
+                raise ValueError(f"{self.type_name}: parameter {p.name} has role {p.role} but "
+                                 "appears in no nonconservative force")

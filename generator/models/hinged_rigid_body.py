@@ -1,5 +1,5 @@
 """Hinged rigid body (solar panel): one rotation theta about hinge axis h2 (SPEC section 2)."""
-from generator.model import ANY, INERTIA, NONNEGATIVE, POSITIVE, ROTATION, Model
+from generator.model import ANY, DAMPER, INERTIA, NONNEGATIVE, POSITIVE, ROTATION, Model
 
 
 def build() -> Model:
@@ -9,7 +9,7 @@ def build() -> Model:
     I_Sc_S = m.matrix3("I_Sc_S", INERTIA, "inertia about the panel center of mass, S components")
     d = m.scalar("d", POSITIVE, "distance from hinge point H to the center of mass Sc, m")
     k = m.scalar("k", NONNEGATIVE, "torsional spring, N m/rad")
-    c = m.scalar("c", NONNEGATIVE, "torsional damper, N m s/rad")
+    c = m.scalar("c", NONNEGATIVE, "torsional damper, N m s/rad", DAMPER)
     r_HB_B = m.vector3("r_HB_B", ANY, "hinge point H relative to B, m")
     dcm_HB = m.matrix3("dcm_HB", ROTATION, "hinge frame H from B")
     theta = m.coordinate("theta", "rotation about h2 from the hinge frame, rad")

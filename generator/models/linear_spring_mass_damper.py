@@ -1,5 +1,5 @@
 """Linear spring-mass-damper (lumped fuel-slosh particle) moving along p_hat (SPEC section 2)."""
-from generator.model import ANY, NONNEGATIVE, POSITIVE, UNIT_VECTOR, Model
+from generator.model import ANY, DAMPER, NONNEGATIVE, POSITIVE, UNIT_VECTOR, Model
 
 
 def build() -> Model:
@@ -7,7 +7,7 @@ def build() -> Model:
               "Point mass on a spring and damper along a hub-fixed direction.", order=20)
     mass = m.scalar("mass", POSITIVE, "particle mass, kg")
     k = m.scalar("k", NONNEGATIVE, "spring, N/m")
-    c = m.scalar("c", NONNEGATIVE, "damper, N s/m")
+    c = m.scalar("c", NONNEGATIVE, "damper, N s/m", DAMPER)
     r_PB_B = m.vector3("r_PB_B", ANY, "equilibrium point P relative to B, m")
     p_hat_B = m.vector3("p_hat_B", UNIT_VECTOR, "direction of motion, unit vector")
     rho = m.coordinate("rho", "displacement from P along p_hat, m")

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <backsub/generated/registry.h>
 #include <sstream>
 
 #include "cli_runner.h"
@@ -211,7 +212,7 @@ TEST(Derivatives, ShapeAndAgreementOfEveryMethod) {
   expectSuccess(base);
   const json ref = parseJson(base.out);
   ASSERT_TRUE(ref.is_object());
-  EXPECT_EQ(ref.size(), 3u);  // hub and one list per registered type
+  EXPECT_EQ(ref.size(), 1u + backsub::gen::EffectorTypes::size);  // hub and one list per type
   EXPECT_EQ(ref["hub"].size(), 2u);
   EXPECT_EQ(ref["hub"]["rDDot_BN_N"].size(), 3u);
   EXPECT_EQ(ref["hub"]["omegaDot_BN_B"].size(), 3u);

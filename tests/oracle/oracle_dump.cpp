@@ -1,17 +1,22 @@
 // oracle_dump: reads a system description (JSON) on stdin, builds a backsub::Spacecraft from it and
-// prints, as one JSON object with 17 significant digits, what the independent SymPy derivation in
-// test_kanes_method.py compares against:
+// prints, as one JSON object with 17 significant digits, what the independent SymPy derivations in
+// test_kanes_method.py and test_generic_kanes_method.py compare against:
 //   M, f          Spacecraft::massMatrix (x = [rDDot_BN_B; omegaDot_BN_B; qDDot], no gravity)
 //   acc           Spacecraft::accelerations per method ("backsub", "householder-qr", ...)
 //   diagnostics   Spacecraft::diagnostics
 //   state         the packed state vector (for debugging the layout)
 //
-// Input (SPEC parameter names; effector lists and "external" optional):
-//   {"hub": {"mass", "r_BcB_B", "I_Bc_B", "r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B"},
-//    "hinged_rigid_bodies": [{<HingedRigidBody params>, "theta", "theta_dot"}, ...],
-//    "linear_spring_mass_dampers": [{<LinearSpringMassDamper params>, "rho", "rho_dot"}, ...],
+// Input (SPEC parameter names; effector lists and "external" optional), generic over every
+// generated type (gen::EffectorTypes): one list per type, named by its kListName, each entry its
+// Params fields (visitParams names) plus, per coordinate name c in kCoordNames, "c" and "c_dot":
+//   {"hub": {<RigidHub params>, "r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B"},
+//    "<kListName>": [{<params>, "<coord>", "<coord>_dot", ...}, ...], ...,
 //    "external": {"force_B", "torque_B"}}
-// Deliberately no validation beyond shapes: this is a test tool, not the scenario loader.
+// Unknown top-level keys are rejected (a misspelt list would otherwise be silently empty).
+// Deliberately no validation of values beyond shapes: this is a test tool, not the scenario loader.
+//
+// `oracle_dump --list-types` prints the registry instead: the hub's and every effector type's
+// type name, list name, coordinate names and parameters (name, rule, shape), in state order.
 
 #include <Eigen/Core>
 #include <cmath>
@@ -101,25 +106,87 @@ std::string matJson(const Eigen::MatrixXd& m) {
   return os.str();
 }
 
+const char* ruleName(backsub::gen::ParamRule rule) {
+  using R = backsub::gen::ParamRule;
+  switch (rule) {
+    case R::kAny: return "kAny";
+    case R::kPositive: return "kPositive";
+    case R::kNonNegative: return "kNonNegative";
+    case R::kUnitVector: return "kUnitVector";
+    case R::kRotation: return "kRotation";
+    case R::kInertia: return "kInertia";
+  }
+  return "unknown";
+}
+
+template <typename M>
+const char* shapeName() {
+  if constexpr (std::is_same_v<M, double>) {
+    return "scalar";
+  } else if constexpr (std::is_same_v<M, backsub::Vec3>) {
+    return "vector3";
+  } else {
+    static_assert(std::is_same_v<M, backsub::Mat3>, "oracle_dump: unsupported parameter type");
+    return "matrix3";
+  }
+}
+
+// {"type_name", "list_name", "coords", "params": [{"name", "rule", "shape"}]} of generated type E.
+template <class E>
+json describeType() {
+  json params = json::array();
+  typename E::Params p;
+  E::visitParams(p, [&](const char* name, backsub::gen::ParamRule rule, auto& member) {
+    params.push_back({{"name", name},
+                      {"rule", ruleName(rule)},
+                      {"shape", shapeName<std::decay_t<decltype(member)>>()}});
+  });
+  json coords = json::array();
+  if constexpr (E::kNumCoords > 0) {
+    for (const char* c : E::kCoordNames) coords.push_back(c);
+  }
+  return {{"type_name", E::kTypeName}, {"list_name", E::kListName}, {"coords", coords},
+          {"params", params}};
+}
+
+int listTypes() {
+  json types = json::array();
+  backsub::forEachEffectorType(
+      [&](auto tag) { types.push_back(describeType<typename decltype(tag)::Effector>()); });
+  const json out = {{"hub", describeType<backsub::gen::Hub<double>>()}, {"types", types}};
+  std::cout << out.dump(2) << '\n';
+  return 0;
+}
+
 int run() {
   const json in = json::parse(std::cin);
   const json& hubJ = field(in, "hub", "input");
+
+  // Every top-level key must be known: "hub", "external" or some type's list.
+  for (const auto& item : in.items()) {
+    bool known = item.key() == "hub" || item.key() == "external";
+    backsub::forEachEffectorType(
+        [&](auto tag) { known = known || item.key() == decltype(tag)::Effector::kListName; });
+    if (!known) throw std::runtime_error("input." + item.key() + ": unknown key");
+  }
 
   backsub::HubParams hubParams = readParams<backsub::gen::RigidHub>(hubJ, "hub");
   backsub::Spacecraft sc(hubParams);
 
   const json empty = json::array();
-  const json& hinged = in.contains("hinged_rigid_bodies") ? in.at("hinged_rigid_bodies") : empty;
-  const json& slosh =
-      in.contains("linear_spring_mass_dampers") ? in.at("linear_spring_mass_dampers") : empty;
-  for (std::size_t i = 0; i < hinged.size(); ++i) {
-    sc.add<backsub::gen::HingedRigidBody>(readParams<backsub::gen::HingedRigidBody>(
-        hinged[i], "hinged_rigid_bodies[" + std::to_string(i) + "]"));
-  }
-  for (std::size_t i = 0; i < slosh.size(); ++i) {
-    sc.add<backsub::gen::LinearSpringMassDamper>(readParams<backsub::gen::LinearSpringMassDamper>(
-        slosh[i], "linear_spring_mass_dampers[" + std::to_string(i) + "]"));
-  }
+  auto listOf = [&](const char* name) -> const json& {
+    if (!in.contains(name)) return empty;
+    if (!in.at(name).is_array()) throw std::runtime_error(std::string("input.") + name + ": expected a list");
+    return in.at(name);
+  };
+  backsub::forEachEffectorType([&](auto tag) {
+    using E = typename decltype(tag)::Effector;
+    const json& list = listOf(E::kListName);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      sc.add(tag, readParams<decltype(tag)::template Type>(
+                      list[i], std::string(E::kListName) + "[" + std::to_string(i) + "]"));
+    }
+  });
   if (in.contains("external")) {
     const json& ext = in.at("external");
     sc.setExternalLoads(vec3(field(ext, "force_B", "external"), "external.force_B"),
@@ -135,19 +202,21 @@ int run() {
   if (static_cast<std::size_t>(x.size()) != sc.stateSize()) {
     throw std::runtime_error("packHubState size differs from stateSize()");
   }
-  for (std::size_t i = 0; i < hinged.size(); ++i) {
-    const std::string path = "hinged_rigid_bodies[" + std::to_string(i) + "]";
-    const auto off = static_cast<Eigen::Index>(sc.stateOffset<backsub::gen::HingedRigidBody>(i));
-    x(off) = num(field(hinged[i], "theta", path), path + ".theta");
-    x(off + 1) = num(field(hinged[i], "theta_dot", path), path + ".theta_dot");
-  }
-  for (std::size_t i = 0; i < slosh.size(); ++i) {
-    const std::string path = "linear_spring_mass_dampers[" + std::to_string(i) + "]";
-    const auto off =
-        static_cast<Eigen::Index>(sc.stateOffset<backsub::gen::LinearSpringMassDamper>(i));
-    x(off) = num(field(slosh[i], "rho", path), path + ".rho");
-    x(off + 1) = num(field(slosh[i], "rho_dot", path), path + ".rho_dot");
-  }
+  // State layout (spacecraft.h): per effector its kNumCoords coordinates, then their rates.
+  backsub::forEachEffectorType([&](auto tag) {
+    using E = typename decltype(tag)::Effector;
+    const json& list = listOf(E::kListName);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string path = std::string(E::kListName) + "[" + std::to_string(i) + "]";
+      const auto off = static_cast<Eigen::Index>(sc.stateOffset(tag, i));
+      for (int c = 0; c < E::kNumCoords; ++c) {
+        const std::string coord = E::kCoordNames[static_cast<std::size_t>(c)];
+        const std::string rate = coord + "_dot";
+        x(off + c) = num(field(list[i], coord, path), path + "." + coord);
+        x(off + E::kNumCoords + c) = num(field(list[i], rate, path), path + "." + rate);
+      }
+    }
+  });
 
   Eigen::MatrixXd M;
   Eigen::VectorXd f;
@@ -183,8 +252,10 @@ int run() {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
   try {
+    if (argc == 2 && std::string(argv[1]) == "--list-types") return listTypes();
+    if (argc != 1) throw std::runtime_error("usage: oracle_dump [--list-types] < description.json");
     return run();
   } catch (const std::exception& e) {
     std::cerr << "oracle_dump: " << e.what() << '\n';

@@ -69,7 +69,7 @@ class Conservation : public ::testing::TestWithParam<EffectorCase> {};
 BACKSUB_INSTANTIATE_EFFECTOR_CASES(Conservation);
 
 TEST_P(Conservation, FreeSpaceEnergyAndAngularMomentum) {
-  const Spacecraft sc = plausibleSpacecraft(GetParam().counts(3), 11, /*damping=*/false);
+  const Spacecraft sc = plausibleSpacecraft(GetParam().counts(3), 11, /*damping=*/false, /*actuators=*/false);
   const Drifts d = simulate(sc, plausibleState(sc, 12), 10.0);
   report(GetParam().name + " free space", d);
   EXPECT_LT(d.energy, 1e-10);
@@ -81,7 +81,7 @@ TEST_P(Conservation, FreeSpaceEnergyAndAngularMomentum) {
 // In a point-mass field applied uniformly at C, C follows a Kepler orbit and the motion about C
 // is torque-free: orbital and rotational quantities are conserved separately.
 TEST_P(Conservation, InOrbitOrbitalAndRotationalQuantities) {
-  Spacecraft sc = plausibleSpacecraft(GetParam().counts(3), 21, /*damping=*/false);
+  Spacecraft sc = plausibleSpacecraft(GetParam().counts(3), 21, /*damping=*/false, /*actuators=*/false);
   sc.setGravity(kMuEarth);
   Eigen::VectorXd x = plausibleState(sc, 22);
   const Vec3 r_BN_N(7000e3, 300e3, -200e3);
@@ -99,7 +99,7 @@ TEST_P(Conservation, InOrbitOrbitalAndRotationalQuantities) {
 }
 
 TEST_P(Conservation, DampedEnergyNeverRisesAndMomentumIsKept) {
-  const Spacecraft sc = plausibleSpacecraft(GetParam().counts(3), 31, /*damping=*/true);
+  const Spacecraft sc = plausibleSpacecraft(GetParam().counts(3), 31, /*damping=*/true, /*actuators=*/false);
   const Drifts d = simulate(sc, plausibleState(sc, 32), 10.0);
   report(GetParam().name + " damped", d);
   EXPECT_LT(d.largestEnergyRise, 1e-12);
@@ -122,12 +122,13 @@ auto rateAlongFlow(const Eigen::VectorXd& x, const Eigen::VectorXd& xDot, double
 class Balance : public ::testing::TestWithParam<EffectorCase> {};
 BACKSUB_INSTANTIATE_EFFECTOR_CASES(Balance);
 
-// Without dampers: dP/dt = F + m g, dH_N/dt = r_BN x F + L (gravity at C has no moment about N),
+// Without dampers and motors: dP/dt = F + m g, dH_N/dt = r_BN x F + L (gravity at C has no moment about N),
 // dE/dt = F . v_BN + L . omega_BN. Any wrong velocity term, load or gravity point shows here.
 TEST_P(Balance, MomentumAndEnergyRatesMatchTheLoads) {
   Rng rng(5150);
   BuildOptions options;
   options.damping = false;
+  options.actuators = false;
   for (int trial = 0; trial < 12; ++trial) {
     Spacecraft sc = randomSpacecraft(rng, GetParam().randomCounts(rng, 5), options);
     const Vec3 force_B = uniformVector(rng, 50.0);

@@ -128,22 +128,6 @@ typename Effector::Params randomParams(Rng& rng, const ParamRanges& ranges = {})
   return p;
 }
 
-// Sets every scalar parameter called `name` to `value` (e.g. "c", SPEC's name for a damper);
-// returns how many it set.
-template <class Effector>
-int setScalarParam(typename Effector::Params* params, const std::string& name, double value) {
-  int n = 0;
-  Effector::visitParams(*params, [&](const char* field, gen::ParamRule, auto& member) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(member)>, double>) {
-      if (name == field) {
-        member = value;
-        ++n;
-      }
-    }
-  });
-  return n;
-}
-
 inline HubParams randomHubParams(Rng& rng) {
   HubParams hub;
   ParamRanges r;
@@ -165,8 +149,21 @@ inline HubParams plausibleHubParams() {
 
 struct BuildOptions {
   ParamRanges ranges;
-  bool damping = true;  // false: every scalar parameter named "c" is 0
+  bool damping = true;    // false: every damper parameter (ParamRole::kDamper) is 0
+  bool actuators = true;  // false: every actuator parameter (motor torque, force) is 0
 };
+
+// Zeroes the dampers and/or actuators the model declared (visitLoadParams): with both off, the
+// effector conserves energy.
+template <class Effector>
+void switchOffLoads(typename Effector::Params* params, bool dampers, bool actuators) {
+  Effector::visitLoadParams(*params, [&](const char*, gen::ParamRole role, auto& member) {
+    if ((role == gen::ParamRole::kDamper && dampers) ||
+        (role == gen::ParamRole::kActuator && actuators)) {
+      member = 0.0;
+    }
+  });
+}
 
 inline void addEffectors(Spacecraft* sc, Rng& rng, const Counts& counts, const BuildOptions& o) {
   forEachEffectorType([&](auto tag) {
@@ -176,7 +173,7 @@ inline void addEffectors(Spacecraft* sc, Rng& rng, const Counts& counts, const B
     const int n = it == counts.end() ? 0 : it->second;
     for (int i = 0; i < n; ++i) {
       auto p = randomParams<E>(rng, o.ranges);
-      if (!o.damping) setScalarParam<E>(&p, "c", 0.0);
+      switchOffLoads<E>(&p, !o.damping, !o.actuators);
       sc->add(tag, p);
     }
   });
@@ -191,11 +188,12 @@ inline Spacecraft randomSpacecraft(Rng& rng, const Counts& counts, const BuildOp
 // Hub ~750 kg (SPEC's default) with effectors drawn from plausibleRanges(); for benchmarks and
 // long simulations.
 inline Spacecraft plausibleSpacecraft(const Counts& counts, std::uint64_t seed = 1,
-                                      bool damping = true) {
+                                      bool damping = true, bool actuators = true) {
   Rng rng(seed);
   BuildOptions o;
   o.ranges = plausibleRanges();
   o.damping = damping;
+  o.actuators = actuators;
   Spacecraft sc(plausibleHubParams());
   addEffectors(&sc, rng, counts, o);
   return sc;

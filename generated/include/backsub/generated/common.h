@@ -27,6 +27,9 @@ enum class ParamRule {
   kInertia       // symmetric positive-definite, triangle inequality on principal moments
 };
 
+// What a parameter does to the energy: a damper only removes it, an actuator puts work in.
+enum class ParamRole { kNone, kDamper, kActuator };
+
 // Unknown accelerations are x = [rDDot_BN_B; omegaDot_BN_B; qDDot]: the inertial acceleration of
 // point B and the inertial angular acceleration of B, both in B components, then coordinates.
 // An effector's share of the system equations M x = f, split into hub (h) and coordinate (q) parts.

@@ -37,6 +37,13 @@ struct LinearSpringMassDamper {
     f("p_hat_B", ParamRule::kUnitVector, p.p_hat_B);
   }
 
+  // Calls f(name, role, member) for every damper and actuator parameter: set them all to zero and
+  // the effector conserves energy.
+  template <typename P, typename F>
+  static void visitLoadParams(P& p, F&& f) {
+    f("c", ParamRole::kDamper, p.c);
+  }
+
   // Kane's equations of this effector's bodies: M x = f with x = [rDDot_BN_B; omegaDot_BN_B; qDDot]; gravity excluded (it shifts rDDot uniformly).
   // Total ops: 118, temporaries: 23
   static void kaneTerms(const Params& p, const Coords& q, const Coords& qDot, const Vec3<Scalar>& omega_BN_B, KaneTerms<Scalar, 1>* out) {

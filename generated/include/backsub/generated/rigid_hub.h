@@ -33,6 +33,12 @@ struct RigidHub {
     f("I_Bc_B", ParamRule::kInertia, p.I_Bc_B);
   }
 
+  // Calls f(name, role, member) for every damper and actuator parameter: set them all to zero and
+  // the effector conserves energy.
+  template <typename P, typename F>
+  static void visitLoadParams(P& /*p*/, F&& /*f*/) {
+  }
+
   // Kane's equations of this effector's bodies: M x = f with x = [rDDot_BN_B; omegaDot_BN_B; qDDot]; gravity excluded (it shifts rDDot uniformly).
   // Total ops: 86, temporaries: 15
   static void kaneTerms(const Params& p, const Coords& /*q*/, const Coords& /*qDot*/, const Vec3<Scalar>& omega_BN_B, KaneTerms<Scalar, 0>* out) {
