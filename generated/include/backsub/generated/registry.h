@@ -7,6 +7,9 @@
 #include "rigid_hub.h"
 #include "hinged_rigid_body.h"
 #include "linear_spring_mass_damper.h"
+#include "spinning_body.h"
+#include "translating_body.h"
+#include "dual_hinged_rigid_body.h"
 
 namespace backsub::gen {
 
@@ -16,7 +19,7 @@ struct EffectorTypeList {
 };
 
 // Every generated effector type, in generalized-speed order (hub speeds come first).
-using EffectorTypes = EffectorTypeList<HingedRigidBody, LinearSpringMassDamper>;
+using EffectorTypes = EffectorTypeList<HingedRigidBody, LinearSpringMassDamper, SpinningBody, TranslatingBody, DualHingedRigidBody>;
 
 template <typename Scalar>
 using Hub = RigidHub<Scalar>;
