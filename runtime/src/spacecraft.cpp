@@ -220,13 +220,15 @@ void Spacecraft::solveBackSubstitution(const Eigen::VectorXd& x, Vec3* rDDot_BN_
     }
   });
 
-  // Schur complement (paper eqs. 51-52). Partial-pivoting LU: it needs no symmetry of the blocks,
-  // which rounding (and any future effector reduction) does not guarantee.
-  const Eigen::PartialPivLU<Mat3> luA(A);
-  const Mat3 Ainv_B = luA.solve(B);
-  const Vec3 Ainv_vecTrans = luA.solve(vecTrans);
+  // Schur complement (paper eqs. 51-52). A is the system mass times identity plus the effectors'
+  // couplings and the Schur complement is an inertia: both are well conditioned 3x3 matrices, for
+  // which Eigen's closed-form fixed-size inverse is exact to rounding and far cheaper than a
+  // pivoted factorization (whose solve takes Eigen's generic blocked path).
+  const Mat3 Ainv = A.inverse();
+  const Mat3 Ainv_B = Ainv * B;
+  const Vec3 Ainv_vecTrans = Ainv * vecTrans;
   const Mat3 schur = D - C * Ainv_B;
-  *omegaDot_BN_B = Eigen::PartialPivLU<Mat3>(schur).solve(vecRot - C * Ainv_vecTrans);
+  *omegaDot_BN_B = schur.inverse() * (vecRot - C * Ainv_vecTrans);
   *rDDot_BN_B = Ainv_vecTrans - Ainv_B * *omegaDot_BN_B;
 
   Vec6 hubAcc;
