@@ -15,6 +15,7 @@ import jinja2
 import sympy as sp
 
 from generator import kane
+from generator.constants import ConstantPool
 from generator.model import MATRIX3, SCALAR, VECTOR3, Model
 from generator.printer import ScalarPrinter
 
@@ -36,7 +37,8 @@ class Argument:
     symbols: list
 
     def declaration(self, used: set) -> str:
-        referenced = any(s in used for s in self.symbols)
+        symbols = self.symbols() if callable(self.symbols) else self.symbols
+        referenced = any(s in used for s in symbols)
         return f"{self.cpp_type} {self.name}" if referenced else f"{self.cpp_type} /*{self.name}*/"
 
 
@@ -113,15 +115,20 @@ def _entries(name: str, matrix: sp.Matrix, symmetric: bool):
             yield lhs, matrix[i, j], mirror
 
 
-def _emit(name, doc, outputs, symmetric, args, arg_order, printer, out_type, transposes=None):
+def _emit(name, doc, outputs, symmetric, args, arg_order, printer, out_type, transposes=None,
+          pool=None):
     """One function: joint CSE of every output, then assignments in declaration order.
 
     `symmetric` outputs are computed on and above the diagonal and mirrored; each entry of
-    `transposes` ({"C": "B"}) is filled as the transpose of another output."""
+    `transposes` ({"C": "B"}) is filled as the transpose of another output. With a constant
+    `pool`, parameter-only subexpressions are taken from the precomputed constants."""
     started = time.perf_counter()
     entries = [e for out_name, matrix in outputs.items()
                for e in _entries(out_name, matrix, out_name in symmetric)]
     nonzero = [expr for _, expr, _ in entries if expr != 0]
+    if pool is not None:
+        nonzero = [pool.hoist(e) for e in nonzero]
+        printer.name_constants(pool.symbols)
     replacements, reduced = sp.cse(nonzero, symbols=sp.numbered_symbols("tmp"), order="canonical")
     used = set().union(*(e.free_symbols for e in nonzero)) if nonzero else set()
     fn = Function(name, doc, ", ".join(
@@ -131,6 +138,8 @@ def _emit(name, doc, outputs, symmetric, args, arg_order, printer, out_type, tra
     reduced_iter = iter(reduced)
     mirrors = []
     for lhs, expr, mirror in entries:
+        if expr != 0 and pool is not None:
+            expr = pool.hoist(expr)
         value = printer.doprint(next(reduced_iter)) if expr != 0 else "Scalar(0)"
         fn.body.append(f"{lhs} = {value};")
         if mirror:
@@ -150,20 +159,16 @@ def _emit(name, doc, outputs, symmetric, args, arg_order, printer, out_type, tra
 def _render_model(env, model: Model, derivation: kane.Derivation) -> str:
     printer = ScalarPrinter(_symbol_names(model))
     args = _arguments(model)
+    pool = ConstantPool({s for p in model.params for s in sp.Matrix([p.value])})
+    args["k"] = Argument("const Constants&", "k", lambda: pool.symbols)
+    hot = ["p", "k", "q", "qDot", "omega_BN_B"]
     n = len(model.coordinates)
     functions = [
         _emit("kaneTerms",
               "Kane's equations of this effector's bodies: M x = f with x = [rDDot_BN_B; "
               "omegaDot_BN_B; qDDot]; gravity excluded (it shifts rDDot uniformly).",
-              derivation.kane_terms, {"M_hh", "M_qq"}, args, ["p", "q", "qDot", "omega_BN_B"],
-              printer, f"KaneTerms<Scalar, {n}>"),
-        _emit("massProperties", "Mass, first moment and inertia about B with their B-frame rates.",
-              derivation.mass_properties, {"I_B", "IPrime_B"}, args, ["p", "q", "qDot"],
-              printer, "MassProperties<Scalar>"),
-        _emit("energyMomentum",
-              "Kinetic and potential energy, linear momentum and angular momentum about B.",
-              derivation.energy_momentum, set(), args, ["p", "q", "qDot", "v_BN_B", "omega_BN_B"],
-              printer, "EnergyMomentum<Scalar>"),
+              derivation.kane_terms, {"M_hh", "M_qq"}, args, hot, printer,
+              f"KaneTerms<Scalar, {n}>", pool=pool),
     ]
     reduced = kane.eliminate_scalar_coordinate(derivation.kane_terms)
     if reduced is not None:
@@ -172,13 +177,25 @@ def _render_model(env, model: Model, derivation: kane.Derivation) -> str:
             "Kane terms with this effector's coordinate eliminated (a division by the scalar "
             "M_qq): qDDot = ab * [rDDot_BN_B; omegaDot_BN_B] + c, and the contributions to the "
             "hub's A, B, C, D, vecTrans, vecRot.",
-            reduced, {"A", "D"}, args, ["p", "q", "qDot", "omega_BN_B"], printer,
-            f"BackSubTerms<Scalar, {n}>", transposes={"C": "B"}))
+            reduced, {"A", "D"}, args, hot, printer, f"BackSubTerms<Scalar, {n}>",
+            transposes={"C": "B"}, pool=pool))
+    functions.insert(0, _emit(
+        "precompute", "Parameter-only subexpressions of the functions that take `k`.",
+        {"c": pool.values()}, set(), args, ["p"], printer, "Constants"))
+    functions += [
+        _emit("massProperties", "Mass, first moment and inertia about B with their B-frame rates.",
+              derivation.mass_properties, {"I_B", "IPrime_B"}, args, ["p", "q", "qDot"],
+              printer, "MassProperties<Scalar>"),
+        _emit("energyMomentum",
+              "Kinetic and potential energy, linear momentum and angular momentum about B.",
+              derivation.energy_momentum, set(), args, ["p", "q", "qDot", "v_BN_B", "omega_BN_B"],
+              printer, "EnergyMomentum<Scalar>"),
+    ]
     params = [{"name": p.name, "type": _CPP_TYPES[p.shape], "zero": _CPP_ZERO[p.shape],
                "rule": p.rule, "role": p.role, "doc": p.doc} for p in model.params]
     return env.get_template("effector.h.j2").render(
         model=model, class_name=class_name(model.type_name), num_coords=n, params=params,
-        coordinates=model.coordinates, functions=functions,
+        coordinates=model.coordinates, functions=functions, num_constants=len(pool.symbols),
         numeric_back_substitution=reduced is None)
 
 

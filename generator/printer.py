@@ -15,6 +15,11 @@ class ScalarPrinter(CXX17CodePrinter):
         super().__init__()
         self._names = names
 
+    def name_constants(self, symbols):
+        """Precomputed constants k_i live in `k.c(i)`."""
+        for s in symbols:
+            self._names.setdefault(s, f"k.c({s.name[2:]})")
+
     def _print_Symbol(self, expr):
         return self._names.get(expr, expr.name)
 

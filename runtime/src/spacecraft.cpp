@@ -67,6 +67,7 @@ const char* methodName(Method method) {
 
 Spacecraft::Spacecraft(const HubParams& hub) : hub_(hub) {
   validateParams<Hub>(hub, Hub::kListName);
+  Hub::precompute(hub_, &hubConstants_);
   resizeWorkspace();
 }
 
@@ -194,7 +195,7 @@ void Spacecraft::solveBackSubstitution(const Eigen::VectorXd& x, Vec3* rDDot_BN_
                                        Vec3* omegaDot_BN_B) const {
   const Vec3 omega_BN_B = x.segment<3>(9);
   gen::BackSubTerms<double, 0> hubTerms;
-  Hub::backSubstitution(hub_, HubCoords(), HubCoords(), omega_BN_B, &hubTerms);
+  Hub::backSubstitution(hub_, hubConstants_, HubCoords(), HubCoords(), omega_BN_B, &hubTerms);
   Mat3 A = hubTerms.A;
   Mat3 B = hubTerms.B;
   Mat3 C = hubTerms.C;
@@ -210,7 +211,7 @@ void Spacecraft::solveBackSubstitution(const Eigen::VectorXd& x, Vec3* rDDot_BN_
       const typename E::Coords q = x.template segment<N>(offset);
       const typename E::Coords qDot = x.template segment<N>(offset + N);
       auto& terms = s.backSub[i];
-      E::backSubstitution(s.params[i], q, qDot, omega_BN_B, &terms);
+      E::backSubstitution(s.params[i], s.constants[i], q, qDot, omega_BN_B, &terms);
       A += terms.A;
       B += terms.B;
       C += terms.C;
@@ -246,7 +247,7 @@ void Spacecraft::solveBackSubstitution(const Eigen::VectorXd& x, Vec3* rDDot_BN_
 void Spacecraft::assemble(const Eigen::VectorXd& x, Eigen::MatrixXd* M, Eigen::VectorXd* f) const {
   const Vec3 omega_BN_B = x.segment<3>(9);
   gen::KaneTerms<double, 0> hubTerms;
-  Hub::kaneTerms(hub_, HubCoords(), HubCoords(), omega_BN_B, &hubTerms);
+  Hub::kaneTerms(hub_, hubConstants_, HubCoords(), HubCoords(), omega_BN_B, &hubTerms);
   M->topLeftCorner<6, 6>() = hubTerms.M_hh;
   f->head<6>() = hubTerms.f_h;
   f->head<3>() += force_B_;
@@ -260,7 +261,7 @@ void Spacecraft::assemble(const Eigen::VectorXd& x, Eigen::MatrixXd* M, Eigen::V
       const typename E::Coords q = x.template segment<N>(offset);
       const typename E::Coords qDot = x.template segment<N>(offset + N);
       auto& terms = s.kane[i];
-      E::kaneTerms(s.params[i], q, qDot, omega_BN_B, &terms);
+      E::kaneTerms(s.params[i], s.constants[i], q, qDot, omega_BN_B, &terms);
       const Eigen::Index row = 6 + static_cast<Eigen::Index>(s.coordIndex[i]);
       M->template topLeftCorner<6, 6>() += terms.M_hh;
       M->template block<N, 6>(row, 0) = terms.M_qh;

@@ -84,6 +84,7 @@ struct EffectorStore {
   using Effector = T<double>;
   static constexpr int kN = Effector::kNumCoords;
   std::vector<typename Effector::Params> params;
+  std::vector<typename Effector::Constants> constants;  // precompute(params[i]), parameter-only
   std::vector<std::size_t> coordIndex;  // first generalized coordinate of each effector
   mutable std::vector<gen::BackSubTerms<double, kN>> backSub;
   mutable std::vector<gen::KaneTerms<double, kN>> kane;
@@ -187,6 +188,7 @@ class Spacecraft {
   Vec3 gravity_N(const Eigen::VectorXd& x, const Mat3& dcm_BN) const;
 
   HubParams hub_;
+  gen::Hub<double>::Constants hubConstants_;
   Stores stores_;
   std::size_t numCoords_ = 0;
   Vec3 force_B_ = Vec3::Zero();
@@ -213,6 +215,8 @@ std::size_t Spacecraft::add(const typename T<double>::Params& params) {
   validateParams<T<double>>(params,
                             std::string(T<double>::kListName) + "[" + std::to_string(index) + "]");
   s.params.push_back(params);
+  s.constants.emplace_back();
+  T<double>::precompute(params, &s.constants.back());
   s.coordIndex.push_back(0);  // resizeWorkspace() numbers coordinates in type-major order
   s.backSub.emplace_back();
   s.kane.emplace_back();

@@ -27,6 +27,11 @@ struct LinearSpringMassDamper {
     Vec3<Scalar> p_hat_B = Vec3<Scalar>::Zero();  // direction of motion, unit vector
   };
 
+  // Parameter-only values used by kaneTerms and backSubstitution: compute once with precompute().
+  struct Constants {
+    Eigen::Matrix<Scalar, 33, 1> c;
+  };
+
   // Calls f(name, rule, member) for every parameter, in declaration order.
   template <typename P, typename F>
   static void visitParams(P& p, F&& f) {
@@ -44,67 +49,117 @@ struct LinearSpringMassDamper {
     f("c", ParamRole::kDamper, p.c);
   }
 
+  // Parameter-only subexpressions of the functions that take `k`.
+  // Total ops: 56, temporaries: 14
+  static void precompute(const Params& p, Constants* out) {
+    const Scalar tmp0 = p.mass*p.p_hat_B(0);
+    const Scalar tmp1 = p.mass*p.p_hat_B(1);
+    const Scalar tmp2 = p.mass*p.p_hat_B(2);
+    const Scalar tmp3 = (p.p_hat_B(0)*p.p_hat_B(0));
+    const Scalar tmp4 = (p.p_hat_B(1)*p.p_hat_B(1));
+    const Scalar tmp5 = (p.p_hat_B(2)*p.p_hat_B(2));
+    const Scalar tmp6 = p.mass*tmp3 + p.mass*tmp4 + p.mass*tmp5;
+    const Scalar tmp7 = Scalar(2)*p.p_hat_B(1);
+    const Scalar tmp8 = Scalar(2)*p.p_hat_B(2);
+    const Scalar tmp9 = -p.mass;
+    const Scalar tmp10 = Scalar(2)*p.p_hat_B(0);
+    const Scalar tmp11 = (Scalar(1) / tmp6);
+    const Scalar tmp12 = (p.mass*p.mass)*tmp11;
+    const Scalar tmp13 = p.p_hat_B(0)*tmp12;
+    out->c(0) = -p.p_hat_B(1);
+    out->c(1) = -p.r_PB_B(1);
+    out->c(2) = -p.p_hat_B(2);
+    out->c(3) = -p.r_PB_B(2);
+    out->c(4) = -p.p_hat_B(0);
+    out->c(5) = -p.r_PB_B(0);
+    out->c(6) = tmp0;
+    out->c(7) = tmp1;
+    out->c(8) = tmp2;
+    out->c(9) = tmp6;
+    out->c(10) = -tmp7;
+    out->c(11) = tmp8;
+    out->c(12) = tmp9;
+    out->c(13) = -tmp8;
+    out->c(14) = tmp10;
+    out->c(15) = -tmp10;
+    out->c(16) = tmp7;
+    out->c(17) = -p.c;
+    out->c(18) = -p.k;
+    out->c(19) = -tmp0;
+    out->c(20) = -tmp1;
+    out->c(21) = -tmp2;
+    out->c(22) = -(tmp0*tmp11);
+    out->c(23) = -(tmp1*tmp11);
+    out->c(24) = -(tmp11*tmp2);
+    out->c(25) = -tmp11;
+    out->c(26) = tmp11;
+    out->c(27) = -(tmp12*tmp3) - tmp9;
+    out->c(28) = -(p.p_hat_B(1)*tmp13);
+    out->c(29) = -(p.p_hat_B(2)*tmp13);
+    out->c(30) = -(tmp12*tmp4) - tmp9;
+    out->c(31) = -(p.p_hat_B(1)*p.p_hat_B(2)*tmp12);
+    out->c(32) = -(tmp12*tmp5) - tmp9;
+  }
+
   // Kane's equations of this effector's bodies: M x = f with x = [rDDot_BN_B; omegaDot_BN_B; qDDot]; gravity excluded (it shifts rDDot uniformly).
-  // Total ops: 118, temporaries: 23
-  static void kaneTerms(const Params& p, const Coords& q, const Coords& qDot, const Vec3<Scalar>& omega_BN_B, KaneTerms<Scalar, 1>* out) {
+  // Total ops: 99, temporaries: 21
+  static void kaneTerms(const Params& p, const Constants& k, const Coords& q, const Coords& qDot, const Vec3<Scalar>& omega_BN_B, KaneTerms<Scalar, 1>* out) {
     const Scalar tmp0 = p.p_hat_B(2)*q(0) + p.r_PB_B(2);
     const Scalar tmp1 = p.mass*tmp0;
-    const Scalar tmp2 = p.p_hat_B(1)*q(0) + p.r_PB_B(1);
-    const Scalar tmp3 = -tmp2;
+    const Scalar tmp2 = k.c(0)*q(0) + k.c(1);
+    const Scalar tmp3 = k.c(2)*q(0) + k.c(3);
     const Scalar tmp4 = p.mass*tmp3;
-    const Scalar tmp5 = -tmp0;
-    const Scalar tmp6 = p.mass*tmp5;
-    const Scalar tmp7 = p.p_hat_B(0)*q(0) + p.r_PB_B(0);
-    const Scalar tmp8 = p.mass*tmp7;
-    const Scalar tmp9 = p.mass*tmp2;
-    const Scalar tmp10 = -tmp7;
-    const Scalar tmp11 = p.mass*tmp10;
-    const Scalar tmp12 = p.mass*p.p_hat_B(0);
-    const Scalar tmp13 = p.mass*p.p_hat_B(1);
-    const Scalar tmp14 = p.mass*p.p_hat_B(2);
-    const Scalar tmp15 = Scalar(2)*qDot(0);
-    const Scalar tmp16 = p.p_hat_B(2)*tmp15;
-    const Scalar tmp17 = omega_BN_B(0)*tmp2 - (omega_BN_B(1)*tmp7);
-    const Scalar tmp18 = -(omega_BN_B(0)*tmp0) + omega_BN_B(2)*tmp7;
-    const Scalar tmp19 = omega_BN_B(1)*tmp16 + omega_BN_B(1)*tmp17 - (omega_BN_B(2)*p.p_hat_B(1)*tmp15) - (omega_BN_B(2)*tmp18);
-    const Scalar tmp20 = omega_BN_B(1)*tmp0 - (omega_BN_B(2)*tmp2);
-    const Scalar tmp21 = -(omega_BN_B(0)*tmp16) - (omega_BN_B(0)*tmp17) + Scalar(2)*omega_BN_B(2)*p.p_hat_B(0)*qDot(0) + omega_BN_B(2)*tmp20;
-    const Scalar tmp22 = omega_BN_B(0)*p.p_hat_B(1)*tmp15 + omega_BN_B(0)*tmp18 - (omega_BN_B(1)*p.p_hat_B(0)*tmp15) - (omega_BN_B(1)*tmp20);
+    const Scalar tmp5 = p.p_hat_B(0)*q(0) + p.r_PB_B(0);
+    const Scalar tmp6 = p.p_hat_B(1)*q(0) + p.r_PB_B(1);
+    const Scalar tmp7 = p.mass*tmp6;
+    const Scalar tmp8 = k.c(4)*q(0) + k.c(5);
+    const Scalar tmp9 = omega_BN_B(2)*qDot(0);
+    const Scalar tmp10 = omega_BN_B(1)*qDot(0);
+    const Scalar tmp11 = omega_BN_B(0)*tmp6 - (omega_BN_B(1)*tmp5);
+    const Scalar tmp12 = -(omega_BN_B(0)*tmp0) + omega_BN_B(2)*tmp5;
+    const Scalar tmp13 = k.c(10)*tmp9 + k.c(11)*tmp10 + omega_BN_B(1)*tmp11 - (omega_BN_B(2)*tmp12);
+    const Scalar tmp14 = k.c(12)*tmp13;
+    const Scalar tmp15 = omega_BN_B(0)*qDot(0);
+    const Scalar tmp16 = omega_BN_B(1)*tmp0 - (omega_BN_B(2)*tmp6);
+    const Scalar tmp17 = k.c(13)*tmp15 + k.c(14)*tmp9 - (omega_BN_B(0)*tmp11) + omega_BN_B(2)*tmp16;
+    const Scalar tmp18 = k.c(12)*tmp17;
+    const Scalar tmp19 = k.c(15)*tmp10 + k.c(16)*tmp15 + omega_BN_B(0)*tmp12 - (omega_BN_B(1)*tmp16);
+    const Scalar tmp20 = k.c(12)*tmp19;
     out->M_hh(0, 0) = p.mass;
     out->M_hh(0, 1) = Scalar(0);
     out->M_hh(0, 2) = Scalar(0);
     out->M_hh(0, 3) = Scalar(0);
     out->M_hh(0, 4) = tmp1;
-    out->M_hh(0, 5) = tmp4;
+    out->M_hh(0, 5) = p.mass*tmp2;
     out->M_hh(1, 1) = p.mass;
     out->M_hh(1, 2) = Scalar(0);
-    out->M_hh(1, 3) = tmp6;
+    out->M_hh(1, 3) = tmp4;
     out->M_hh(1, 4) = Scalar(0);
-    out->M_hh(1, 5) = tmp8;
+    out->M_hh(1, 5) = p.mass*tmp5;
     out->M_hh(2, 2) = p.mass;
-    out->M_hh(2, 3) = tmp9;
-    out->M_hh(2, 4) = tmp11;
+    out->M_hh(2, 3) = tmp7;
+    out->M_hh(2, 4) = p.mass*tmp8;
     out->M_hh(2, 5) = Scalar(0);
-    out->M_hh(3, 3) = p.mass*(tmp2*tmp2) + p.mass*(tmp5*tmp5);
-    out->M_hh(3, 4) = tmp10*tmp9;
-    out->M_hh(3, 5) = tmp6*tmp7;
-    out->M_hh(4, 4) = p.mass*(tmp0*tmp0) + p.mass*(tmp10*tmp10);
-    out->M_hh(4, 5) = tmp1*tmp3;
-    out->M_hh(5, 5) = p.mass*(tmp3*tmp3) + p.mass*(tmp7*tmp7);
-    out->M_qh(0, 0) = tmp12;
-    out->M_qh(0, 1) = tmp13;
-    out->M_qh(0, 2) = tmp14;
-    out->M_qh(0, 3) = p.p_hat_B(1)*tmp6 + p.p_hat_B(2)*tmp9;
-    out->M_qh(0, 4) = p.p_hat_B(0)*tmp1 + p.p_hat_B(2)*tmp11;
-    out->M_qh(0, 5) = p.p_hat_B(0)*tmp4 + p.p_hat_B(1)*tmp8;
-    out->M_qq(0) = p.mass*(p.p_hat_B(0)*p.p_hat_B(0)) + p.mass*(p.p_hat_B(1)*p.p_hat_B(1)) + p.mass*(p.p_hat_B(2)*p.p_hat_B(2));
-    out->f_h(0) = -(p.mass*tmp19);
-    out->f_h(1) = -(p.mass*tmp21);
-    out->f_h(2) = -(p.mass*tmp22);
-    out->f_h(3) = -(tmp21*tmp6) - (tmp22*tmp9);
-    out->f_h(4) = -(tmp1*tmp19) - (tmp11*tmp22);
-    out->f_h(5) = -(tmp19*tmp4) - (tmp21*tmp8);
-    out->f_q(0) = -(p.c*qDot(0)) - (p.k*q(0)) - (tmp12*tmp19) - (tmp13*tmp21) - (tmp14*tmp22);
+    out->M_hh(3, 3) = p.mass*(tmp3*tmp3) + p.mass*(tmp6*tmp6);
+    out->M_hh(3, 4) = tmp7*tmp8;
+    out->M_hh(3, 5) = tmp4*tmp5;
+    out->M_hh(4, 4) = p.mass*(tmp0*tmp0) + p.mass*(tmp8*tmp8);
+    out->M_hh(4, 5) = tmp1*tmp2;
+    out->M_hh(5, 5) = p.mass*(tmp2*tmp2) + p.mass*(tmp5*tmp5);
+    out->M_qh(0, 0) = k.c(6);
+    out->M_qh(0, 1) = k.c(7);
+    out->M_qh(0, 2) = k.c(8);
+    out->M_qh(0, 3) = k.c(7)*tmp3 + k.c(8)*tmp6;
+    out->M_qh(0, 4) = k.c(6)*tmp0 + k.c(8)*tmp8;
+    out->M_qh(0, 5) = k.c(6)*tmp2 + k.c(7)*tmp5;
+    out->M_qq(0) = k.c(9);
+    out->f_h(0) = tmp14;
+    out->f_h(1) = tmp18;
+    out->f_h(2) = tmp20;
+    out->f_h(3) = tmp18*tmp3 + tmp20*tmp6;
+    out->f_h(4) = tmp0*tmp14 + tmp20*tmp8;
+    out->f_h(5) = tmp14*tmp2 + tmp18*tmp5;
+    out->f_q(0) = k.c(17)*qDot(0) + k.c(18)*q(0) + k.c(19)*tmp13 + k.c(20)*tmp17 + k.c(21)*tmp19;
     out->M_hh(1, 0) = out->M_hh(0, 1);
     out->M_hh(2, 0) = out->M_hh(0, 2);
     out->M_hh(3, 0) = out->M_hh(0, 3);
@@ -120,6 +175,88 @@ struct LinearSpringMassDamper {
     out->M_hh(4, 3) = out->M_hh(3, 4);
     out->M_hh(5, 3) = out->M_hh(3, 5);
     out->M_hh(5, 4) = out->M_hh(4, 5);
+  }
+
+  // Kane terms with this effector's coordinate eliminated (a division by the scalar M_qq): qDDot = ab * [rDDot_BN_B; omegaDot_BN_B] + c, and the contributions to the hub's A, B, C, D, vecTrans, vecRot.
+  // Total ops: 145, temporaries: 28
+  static void backSubstitution(const Params& p, const Constants& k, const Coords& q, const Coords& qDot, const Vec3<Scalar>& omega_BN_B, BackSubTerms<Scalar, 1>* out) {
+    const Scalar tmp0 = k.c(2)*q(0) + k.c(3);
+    const Scalar tmp1 = p.p_hat_B(1)*q(0) + p.r_PB_B(1);
+    const Scalar tmp2 = k.c(7)*tmp0 + k.c(8)*tmp1;
+    const Scalar tmp3 = k.c(25)*tmp2;
+    const Scalar tmp4 = p.p_hat_B(2)*q(0) + p.r_PB_B(2);
+    const Scalar tmp5 = k.c(4)*q(0) + k.c(5);
+    const Scalar tmp6 = k.c(6)*tmp4 + k.c(8)*tmp5;
+    const Scalar tmp7 = k.c(25)*tmp6;
+    const Scalar tmp8 = k.c(0)*q(0) + k.c(1);
+    const Scalar tmp9 = p.p_hat_B(0)*q(0) + p.r_PB_B(0);
+    const Scalar tmp10 = k.c(6)*tmp8 + k.c(7)*tmp9;
+    const Scalar tmp11 = k.c(25)*tmp10;
+    const Scalar tmp12 = omega_BN_B(2)*qDot(0);
+    const Scalar tmp13 = omega_BN_B(1)*qDot(0);
+    const Scalar tmp14 = omega_BN_B(0)*tmp1 - (omega_BN_B(1)*tmp9);
+    const Scalar tmp15 = -(omega_BN_B(0)*tmp4) + omega_BN_B(2)*tmp9;
+    const Scalar tmp16 = k.c(10)*tmp12 + k.c(11)*tmp13 + omega_BN_B(1)*tmp14 - (omega_BN_B(2)*tmp15);
+    const Scalar tmp17 = omega_BN_B(0)*qDot(0);
+    const Scalar tmp18 = omega_BN_B(1)*tmp4 - (omega_BN_B(2)*tmp1);
+    const Scalar tmp19 = k.c(13)*tmp17 + k.c(14)*tmp12 - (omega_BN_B(0)*tmp14) + omega_BN_B(2)*tmp18;
+    const Scalar tmp20 = k.c(15)*tmp13 + k.c(16)*tmp17 + omega_BN_B(0)*tmp15 - (omega_BN_B(1)*tmp18);
+    const Scalar tmp21 = k.c(17)*qDot(0) + k.c(18)*q(0) + k.c(19)*tmp16 + k.c(20)*tmp19 + k.c(21)*tmp20;
+    const Scalar tmp22 = p.mass*tmp4;
+    const Scalar tmp23 = p.mass*tmp0;
+    const Scalar tmp24 = p.mass*tmp1;
+    const Scalar tmp25 = k.c(12)*tmp16;
+    const Scalar tmp26 = k.c(12)*tmp19;
+    const Scalar tmp27 = k.c(12)*tmp20;
+    out->ab(0, 0) = k.c(22);
+    out->ab(0, 1) = k.c(23);
+    out->ab(0, 2) = k.c(24);
+    out->ab(0, 3) = tmp3;
+    out->ab(0, 4) = tmp7;
+    out->ab(0, 5) = tmp11;
+    out->c(0) = k.c(26)*tmp21;
+    out->A(0, 0) = k.c(27);
+    out->A(0, 1) = k.c(28);
+    out->A(0, 2) = k.c(29);
+    out->A(1, 1) = k.c(30);
+    out->A(1, 2) = k.c(31);
+    out->A(2, 2) = k.c(32);
+    out->B(0, 0) = k.c(22)*tmp2;
+    out->B(0, 1) = k.c(22)*tmp6 + tmp22;
+    out->B(0, 2) = k.c(22)*tmp10 + p.mass*tmp8;
+    out->B(1, 0) = k.c(23)*tmp2 + tmp23;
+    out->B(1, 1) = k.c(23)*tmp6;
+    out->B(1, 2) = k.c(23)*tmp10 + p.mass*tmp9;
+    out->B(2, 0) = k.c(24)*tmp2 + tmp24;
+    out->B(2, 1) = k.c(24)*tmp6 + p.mass*tmp5;
+    out->B(2, 2) = k.c(24)*tmp10;
+    out->D(0, 0) = k.c(25)*(tmp2*tmp2) + p.mass*(tmp0*tmp0) + p.mass*(tmp1*tmp1);
+    out->D(0, 1) = tmp24*tmp5 + tmp3*tmp6;
+    out->D(0, 2) = tmp10*tmp3 + tmp23*tmp9;
+    out->D(1, 1) = k.c(25)*(tmp6*tmp6) + p.mass*(tmp4*tmp4) + p.mass*(tmp5*tmp5);
+    out->D(1, 2) = tmp10*tmp7 + tmp22*tmp8;
+    out->D(2, 2) = k.c(25)*(tmp10*tmp10) + p.mass*(tmp8*tmp8) + p.mass*(tmp9*tmp9);
+    out->vecTrans(0) = k.c(22)*tmp21 + tmp25;
+    out->vecTrans(1) = k.c(23)*tmp21 + tmp26;
+    out->vecTrans(2) = k.c(24)*tmp21 + tmp27;
+    out->vecRot(0) = tmp0*tmp26 + tmp1*tmp27 + tmp21*tmp3;
+    out->vecRot(1) = tmp21*tmp7 + tmp25*tmp4 + tmp27*tmp5;
+    out->vecRot(2) = tmp11*tmp21 + tmp25*tmp8 + tmp26*tmp9;
+    out->A(1, 0) = out->A(0, 1);
+    out->A(2, 0) = out->A(0, 2);
+    out->A(2, 1) = out->A(1, 2);
+    out->D(1, 0) = out->D(0, 1);
+    out->D(2, 0) = out->D(0, 2);
+    out->D(2, 1) = out->D(1, 2);
+    out->C(0, 0) = out->B(0, 0);
+    out->C(1, 0) = out->B(0, 1);
+    out->C(2, 0) = out->B(0, 2);
+    out->C(0, 1) = out->B(1, 0);
+    out->C(1, 1) = out->B(1, 1);
+    out->C(2, 1) = out->B(1, 2);
+    out->C(0, 2) = out->B(2, 0);
+    out->C(1, 2) = out->B(2, 1);
+    out->C(2, 2) = out->B(2, 2);
   }
 
   // Mass, first moment and inertia about B with their B-frame rates.
@@ -184,100 +321,18 @@ struct LinearSpringMassDamper {
     out->angularMomentum_B(2) = p.mass*(-(tmp0*tmp5) + tmp1*tmp4);
   }
 
-  // Kane terms with this effector's coordinate eliminated (a division by the scalar M_qq): qDDot = ab * [rDDot_BN_B; omegaDot_BN_B] + c, and the contributions to the hub's A, B, C, D, vecTrans, vecRot.
-  // Total ops: 204, temporaries: 42
-  static void backSubstitution(const Params& p, const Coords& q, const Coords& qDot, const Vec3<Scalar>& omega_BN_B, BackSubTerms<Scalar, 1>* out) {
-    const Scalar tmp0 = (p.p_hat_B(0)*p.p_hat_B(0));
-    const Scalar tmp1 = (p.p_hat_B(1)*p.p_hat_B(1));
-    const Scalar tmp2 = (p.p_hat_B(2)*p.p_hat_B(2));
-    const Scalar tmp3 = (Scalar(1) / (p.mass*tmp0 + p.mass*tmp1 + p.mass*tmp2));
-    const Scalar tmp4 = p.mass*tmp3;
-    const Scalar tmp5 = p.p_hat_B(1)*q(0) + p.r_PB_B(1);
-    const Scalar tmp6 = p.mass*tmp5;
-    const Scalar tmp7 = p.p_hat_B(2)*q(0) + p.r_PB_B(2);
-    const Scalar tmp8 = -tmp7;
-    const Scalar tmp9 = p.mass*tmp8;
-    const Scalar tmp10 = p.p_hat_B(1)*tmp9 + p.p_hat_B(2)*tmp6;
-    const Scalar tmp11 = tmp10*tmp3;
-    const Scalar tmp12 = p.mass*tmp7;
-    const Scalar tmp13 = p.p_hat_B(0)*q(0) + p.r_PB_B(0);
-    const Scalar tmp14 = -tmp13;
-    const Scalar tmp15 = p.mass*tmp14;
-    const Scalar tmp16 = p.p_hat_B(0)*tmp12 + p.p_hat_B(2)*tmp15;
-    const Scalar tmp17 = tmp16*tmp3;
-    const Scalar tmp18 = p.mass*tmp13;
-    const Scalar tmp19 = -tmp5;
-    const Scalar tmp20 = p.mass*tmp19;
-    const Scalar tmp21 = p.p_hat_B(0)*tmp20 + p.p_hat_B(1)*tmp18;
-    const Scalar tmp22 = tmp21*tmp3;
-    const Scalar tmp23 = Scalar(2)*qDot(0);
-    const Scalar tmp24 = p.p_hat_B(2)*tmp23;
-    const Scalar tmp25 = omega_BN_B(0)*tmp5 - (omega_BN_B(1)*tmp13);
-    const Scalar tmp26 = -(omega_BN_B(0)*tmp7) + omega_BN_B(2)*tmp13;
-    const Scalar tmp27 = omega_BN_B(1)*tmp24 + omega_BN_B(1)*tmp25 - (omega_BN_B(2)*p.p_hat_B(1)*tmp23) - (omega_BN_B(2)*tmp26);
-    const Scalar tmp28 = p.mass*tmp27;
-    const Scalar tmp29 = omega_BN_B(1)*tmp7 - (omega_BN_B(2)*tmp5);
-    const Scalar tmp30 = -(omega_BN_B(0)*tmp24) - (omega_BN_B(0)*tmp25) + Scalar(2)*omega_BN_B(2)*p.p_hat_B(0)*qDot(0) + omega_BN_B(2)*tmp29;
-    const Scalar tmp31 = p.mass*tmp30;
-    const Scalar tmp32 = omega_BN_B(0)*p.p_hat_B(1)*tmp23 + omega_BN_B(0)*tmp26 - (omega_BN_B(1)*p.p_hat_B(0)*tmp23) - (omega_BN_B(1)*tmp29);
-    const Scalar tmp33 = p.mass*tmp32;
-    const Scalar tmp34 = -(p.c*qDot(0)) - (p.k*q(0)) - (p.p_hat_B(0)*tmp28) - (p.p_hat_B(1)*tmp31) - (p.p_hat_B(2)*tmp33);
-    const Scalar tmp35 = tmp3*tmp34;
-    const Scalar tmp36 = -p.mass;
-    const Scalar tmp37 = (p.mass*p.mass)*tmp3;
-    const Scalar tmp38 = p.p_hat_B(0)*tmp37;
-    const Scalar tmp39 = p.mass*p.p_hat_B(0);
-    const Scalar tmp40 = p.mass*p.p_hat_B(1);
-    const Scalar tmp41 = p.mass*p.p_hat_B(2);
-    out->ab(0, 0) = -(p.p_hat_B(0)*tmp4);
-    out->ab(0, 1) = -(p.p_hat_B(1)*tmp4);
-    out->ab(0, 2) = -(p.p_hat_B(2)*tmp4);
-    out->ab(0, 3) = -tmp11;
-    out->ab(0, 4) = -tmp17;
-    out->ab(0, 5) = -tmp22;
-    out->c(0) = tmp35;
-    out->A(0, 0) = -(tmp0*tmp37) - tmp36;
-    out->A(0, 1) = -(p.p_hat_B(1)*tmp38);
-    out->A(0, 2) = -(p.p_hat_B(2)*tmp38);
-    out->A(1, 1) = -(tmp1*tmp37) - tmp36;
-    out->A(1, 2) = -(p.p_hat_B(1)*p.p_hat_B(2)*tmp37);
-    out->A(2, 2) = -(tmp2*tmp37) - tmp36;
-    out->B(0, 0) = -(tmp11*tmp39);
-    out->B(0, 1) = p.mass*tmp7 - (tmp17*tmp39);
-    out->B(0, 2) = p.mass*tmp19 - (tmp22*tmp39);
-    out->B(1, 0) = p.mass*tmp8 - (tmp11*tmp40);
-    out->B(1, 1) = -(tmp17*tmp40);
-    out->B(1, 2) = p.mass*tmp13 - (tmp22*tmp40);
-    out->B(2, 0) = p.mass*tmp5 - (tmp11*tmp41);
-    out->B(2, 1) = p.mass*tmp14 - (tmp17*tmp41);
-    out->B(2, 2) = -(tmp22*tmp41);
-    out->D(0, 0) = p.mass*(tmp5*tmp5) + p.mass*(tmp8*tmp8) - ((tmp10*tmp10)*tmp3);
-    out->D(0, 1) = -(tmp11*tmp16) + tmp14*tmp6;
-    out->D(0, 2) = -(tmp11*tmp21) + tmp13*tmp9;
-    out->D(1, 1) = p.mass*(tmp14*tmp14) + p.mass*(tmp7*tmp7) - ((tmp16*tmp16)*tmp3);
-    out->D(1, 2) = tmp12*tmp19 - (tmp17*tmp21);
-    out->D(2, 2) = p.mass*(tmp13*tmp13) + p.mass*(tmp19*tmp19) - ((tmp21*tmp21)*tmp3);
-    out->vecTrans(0) = -tmp28 - (tmp35*tmp39);
-    out->vecTrans(1) = -tmp31 - (tmp35*tmp40);
-    out->vecTrans(2) = -tmp33 - (tmp35*tmp41);
-    out->vecRot(0) = -(tmp11*tmp34) - (tmp30*tmp9) - (tmp32*tmp6);
-    out->vecRot(1) = -(tmp12*tmp27) - (tmp15*tmp32) - (tmp17*tmp34);
-    out->vecRot(2) = -(tmp18*tmp30) - (tmp20*tmp27) - (tmp22*tmp34);
-    out->A(1, 0) = out->A(0, 1);
-    out->A(2, 0) = out->A(0, 2);
-    out->A(2, 1) = out->A(1, 2);
-    out->D(1, 0) = out->D(0, 1);
-    out->D(2, 0) = out->D(0, 2);
-    out->D(2, 1) = out->D(1, 2);
-    out->C(0, 0) = out->B(0, 0);
-    out->C(1, 0) = out->B(0, 1);
-    out->C(2, 0) = out->B(0, 2);
-    out->C(0, 1) = out->B(1, 0);
-    out->C(1, 1) = out->B(1, 1);
-    out->C(2, 1) = out->B(1, 2);
-    out->C(0, 2) = out->B(2, 0);
-    out->C(1, 2) = out->B(2, 1);
-    out->C(2, 2) = out->B(2, 2);
+  // Convenience forms that precompute the constants on every call.
+  static void kaneTerms(const Params& p, const Coords& q, const Coords& qDot,
+                        const Vec3<Scalar>& omega_BN_B, KaneTerms<Scalar, 1>* out) {
+    Constants k;
+    precompute(p, &k);
+    kaneTerms(p, k, q, qDot, omega_BN_B, out);
+  }
+  static void backSubstitution(const Params& p, const Coords& q, const Coords& qDot,
+                               const Vec3<Scalar>& omega_BN_B, BackSubTerms<Scalar, 1>* out) {
+    Constants k;
+    precompute(p, &k);
+    backSubstitution(p, k, q, qDot, omega_BN_B, out);
   }
 };
 

@@ -25,6 +25,11 @@ struct RigidHub {
     Mat3<Scalar> I_Bc_B = Mat3<Scalar>::Zero();  // hub inertia about Bc, B components, kg m^2
   };
 
+  // Parameter-only values used by kaneTerms and backSubstitution: compute once with precompute().
+  struct Constants {
+    Eigen::Matrix<Scalar, 16, 1> c;
+  };
+
   // Calls f(name, rule, member) for every parameter, in declaration order.
   template <typename P, typename F>
   static void visitParams(P& p, F&& f) {
@@ -39,51 +44,72 @@ struct RigidHub {
   static void visitLoadParams(P& /*p*/, F&& /*f*/) {
   }
 
-  // Kane's equations of this effector's bodies: M x = f with x = [rDDot_BN_B; omegaDot_BN_B; qDDot]; gravity excluded (it shifts rDDot uniformly).
-  // Total ops: 86, temporaries: 15
-  static void kaneTerms(const Params& p, const Coords& /*q*/, const Coords& /*qDot*/, const Vec3<Scalar>& omega_BN_B, KaneTerms<Scalar, 0>* out) {
+  // Parameter-only subexpressions of the functions that take `k`.
+  // Total ops: 28, temporaries: 6
+  static void precompute(const Params& p, Constants* out) {
     const Scalar tmp0 = p.mass*p.r_BcB_B(2);
     const Scalar tmp1 = p.mass*p.r_BcB_B(1);
     const Scalar tmp2 = p.mass*p.r_BcB_B(0);
     const Scalar tmp3 = p.mass*(p.r_BcB_B(1)*p.r_BcB_B(1));
     const Scalar tmp4 = p.mass*(p.r_BcB_B(2)*p.r_BcB_B(2));
     const Scalar tmp5 = p.mass*(p.r_BcB_B(0)*p.r_BcB_B(0));
-    const Scalar tmp6 = omega_BN_B(0)*p.r_BcB_B(1) - (omega_BN_B(1)*p.r_BcB_B(0));
-    const Scalar tmp7 = -(omega_BN_B(0)*p.r_BcB_B(2)) + omega_BN_B(2)*p.r_BcB_B(0);
-    const Scalar tmp8 = omega_BN_B(1)*tmp6 - (omega_BN_B(2)*tmp7);
-    const Scalar tmp9 = omega_BN_B(1)*p.r_BcB_B(2) - (omega_BN_B(2)*p.r_BcB_B(1));
-    const Scalar tmp10 = -(omega_BN_B(0)*tmp6) + omega_BN_B(2)*tmp9;
-    const Scalar tmp11 = omega_BN_B(0)*tmp7 - (omega_BN_B(1)*tmp9);
-    const Scalar tmp12 = omega_BN_B(0)*p.I_Bc_B(0, 2) + omega_BN_B(1)*p.I_Bc_B(1, 2) + omega_BN_B(2)*p.I_Bc_B(2, 2);
-    const Scalar tmp13 = omega_BN_B(0)*p.I_Bc_B(0, 1) + omega_BN_B(1)*p.I_Bc_B(1, 1) + omega_BN_B(2)*p.I_Bc_B(1, 2);
-    const Scalar tmp14 = omega_BN_B(0)*p.I_Bc_B(0, 0) + omega_BN_B(1)*p.I_Bc_B(0, 1) + omega_BN_B(2)*p.I_Bc_B(0, 2);
+    out->c(0) = tmp0;
+    out->c(1) = -tmp1;
+    out->c(2) = -tmp0;
+    out->c(3) = tmp2;
+    out->c(4) = tmp1;
+    out->c(5) = -tmp2;
+    out->c(6) = p.I_Bc_B(0, 0) + tmp3 + tmp4;
+    out->c(7) = p.I_Bc_B(0, 1) - (p.r_BcB_B(0)*tmp1);
+    out->c(8) = p.I_Bc_B(0, 2) - (p.r_BcB_B(0)*tmp0);
+    out->c(9) = p.I_Bc_B(1, 1) + tmp4 + tmp5;
+    out->c(10) = p.I_Bc_B(1, 2) - (p.r_BcB_B(1)*tmp0);
+    out->c(11) = p.I_Bc_B(2, 2) + tmp3 + tmp5;
+    out->c(12) = -p.r_BcB_B(0);
+    out->c(13) = -p.r_BcB_B(2);
+    out->c(14) = -p.mass;
+    out->c(15) = -p.r_BcB_B(1);
+  }
+
+  // Kane's equations of this effector's bodies: M x = f with x = [rDDot_BN_B; omegaDot_BN_B; qDDot]; gravity excluded (it shifts rDDot uniformly).
+  // Total ops: 57, temporaries: 9
+  static void kaneTerms(const Params& p, const Constants& k, const Coords& /*q*/, const Coords& /*qDot*/, const Vec3<Scalar>& omega_BN_B, KaneTerms<Scalar, 0>* out) {
+    const Scalar tmp0 = k.c(12)*omega_BN_B(1) + omega_BN_B(0)*p.r_BcB_B(1);
+    const Scalar tmp1 = k.c(13)*omega_BN_B(0) + omega_BN_B(2)*p.r_BcB_B(0);
+    const Scalar tmp2 = omega_BN_B(1)*tmp0 - (omega_BN_B(2)*tmp1);
+    const Scalar tmp3 = k.c(15)*omega_BN_B(2) + omega_BN_B(1)*p.r_BcB_B(2);
+    const Scalar tmp4 = -(omega_BN_B(0)*tmp0) + omega_BN_B(2)*tmp3;
+    const Scalar tmp5 = omega_BN_B(0)*tmp1 - (omega_BN_B(1)*tmp3);
+    const Scalar tmp6 = omega_BN_B(0)*p.I_Bc_B(0, 1) + omega_BN_B(1)*p.I_Bc_B(1, 1) + omega_BN_B(2)*p.I_Bc_B(1, 2);
+    const Scalar tmp7 = omega_BN_B(0)*p.I_Bc_B(0, 2) + omega_BN_B(1)*p.I_Bc_B(1, 2) + omega_BN_B(2)*p.I_Bc_B(2, 2);
+    const Scalar tmp8 = omega_BN_B(0)*p.I_Bc_B(0, 0) + omega_BN_B(1)*p.I_Bc_B(0, 1) + omega_BN_B(2)*p.I_Bc_B(0, 2);
     out->M_hh(0, 0) = p.mass;
     out->M_hh(0, 1) = Scalar(0);
     out->M_hh(0, 2) = Scalar(0);
     out->M_hh(0, 3) = Scalar(0);
-    out->M_hh(0, 4) = tmp0;
-    out->M_hh(0, 5) = -tmp1;
+    out->M_hh(0, 4) = k.c(0);
+    out->M_hh(0, 5) = k.c(1);
     out->M_hh(1, 1) = p.mass;
     out->M_hh(1, 2) = Scalar(0);
-    out->M_hh(1, 3) = -tmp0;
+    out->M_hh(1, 3) = k.c(2);
     out->M_hh(1, 4) = Scalar(0);
-    out->M_hh(1, 5) = tmp2;
+    out->M_hh(1, 5) = k.c(3);
     out->M_hh(2, 2) = p.mass;
-    out->M_hh(2, 3) = tmp1;
-    out->M_hh(2, 4) = -tmp2;
+    out->M_hh(2, 3) = k.c(4);
+    out->M_hh(2, 4) = k.c(5);
     out->M_hh(2, 5) = Scalar(0);
-    out->M_hh(3, 3) = p.I_Bc_B(0, 0) + tmp3 + tmp4;
-    out->M_hh(3, 4) = p.I_Bc_B(0, 1) - (p.r_BcB_B(0)*tmp1);
-    out->M_hh(3, 5) = p.I_Bc_B(0, 2) - (p.r_BcB_B(0)*tmp0);
-    out->M_hh(4, 4) = p.I_Bc_B(1, 1) + tmp4 + tmp5;
-    out->M_hh(4, 5) = p.I_Bc_B(1, 2) - (p.r_BcB_B(1)*tmp0);
-    out->M_hh(5, 5) = p.I_Bc_B(2, 2) + tmp3 + tmp5;
-    out->f_h(0) = -(p.mass*tmp8);
-    out->f_h(1) = -(p.mass*tmp10);
-    out->f_h(2) = -(p.mass*tmp11);
-    out->f_h(3) = -(omega_BN_B(1)*tmp12) + omega_BN_B(2)*tmp13 + p.mass*p.r_BcB_B(2)*tmp10 - (tmp1*tmp11);
-    out->f_h(4) = omega_BN_B(0)*tmp12 - (omega_BN_B(2)*tmp14) - (tmp0*tmp8) + tmp11*tmp2;
-    out->f_h(5) = -(omega_BN_B(0)*tmp13) + omega_BN_B(1)*tmp14 + p.mass*p.r_BcB_B(1)*tmp8 - (tmp10*tmp2);
+    out->M_hh(3, 3) = k.c(6);
+    out->M_hh(3, 4) = k.c(7);
+    out->M_hh(3, 5) = k.c(8);
+    out->M_hh(4, 4) = k.c(9);
+    out->M_hh(4, 5) = k.c(10);
+    out->M_hh(5, 5) = k.c(11);
+    out->f_h(0) = k.c(14)*tmp2;
+    out->f_h(1) = k.c(14)*tmp4;
+    out->f_h(2) = k.c(14)*tmp5;
+    out->f_h(3) = k.c(0)*tmp4 + k.c(1)*tmp5 - (omega_BN_B(1)*tmp7) + omega_BN_B(2)*tmp6;
+    out->f_h(4) = k.c(2)*tmp2 + k.c(3)*tmp5 + omega_BN_B(0)*tmp7 - (omega_BN_B(2)*tmp8);
+    out->f_h(5) = k.c(4)*tmp2 + k.c(5)*tmp4 - (omega_BN_B(0)*tmp6) + omega_BN_B(1)*tmp8;
     out->M_hh(1, 0) = out->M_hh(0, 1);
     out->M_hh(2, 0) = out->M_hh(0, 2);
     out->M_hh(3, 0) = out->M_hh(0, 3);
@@ -99,6 +125,62 @@ struct RigidHub {
     out->M_hh(4, 3) = out->M_hh(3, 4);
     out->M_hh(5, 3) = out->M_hh(3, 5);
     out->M_hh(5, 4) = out->M_hh(4, 5);
+  }
+
+  // Kane terms with this effector's coordinate eliminated (a division by the scalar M_qq): qDDot = ab * [rDDot_BN_B; omegaDot_BN_B] + c, and the contributions to the hub's A, B, C, D, vecTrans, vecRot.
+  // Total ops: 57, temporaries: 9
+  static void backSubstitution(const Params& p, const Constants& k, const Coords& /*q*/, const Coords& /*qDot*/, const Vec3<Scalar>& omega_BN_B, BackSubTerms<Scalar, 0>* out) {
+    const Scalar tmp0 = k.c(12)*omega_BN_B(1) + omega_BN_B(0)*p.r_BcB_B(1);
+    const Scalar tmp1 = k.c(13)*omega_BN_B(0) + omega_BN_B(2)*p.r_BcB_B(0);
+    const Scalar tmp2 = omega_BN_B(1)*tmp0 - (omega_BN_B(2)*tmp1);
+    const Scalar tmp3 = k.c(15)*omega_BN_B(2) + omega_BN_B(1)*p.r_BcB_B(2);
+    const Scalar tmp4 = -(omega_BN_B(0)*tmp0) + omega_BN_B(2)*tmp3;
+    const Scalar tmp5 = omega_BN_B(0)*tmp1 - (omega_BN_B(1)*tmp3);
+    const Scalar tmp6 = omega_BN_B(0)*p.I_Bc_B(0, 1) + omega_BN_B(1)*p.I_Bc_B(1, 1) + omega_BN_B(2)*p.I_Bc_B(1, 2);
+    const Scalar tmp7 = omega_BN_B(0)*p.I_Bc_B(0, 2) + omega_BN_B(1)*p.I_Bc_B(1, 2) + omega_BN_B(2)*p.I_Bc_B(2, 2);
+    const Scalar tmp8 = omega_BN_B(0)*p.I_Bc_B(0, 0) + omega_BN_B(1)*p.I_Bc_B(0, 1) + omega_BN_B(2)*p.I_Bc_B(0, 2);
+    out->A(0, 0) = p.mass;
+    out->A(0, 1) = Scalar(0);
+    out->A(0, 2) = Scalar(0);
+    out->A(1, 1) = p.mass;
+    out->A(1, 2) = Scalar(0);
+    out->A(2, 2) = p.mass;
+    out->B(0, 0) = Scalar(0);
+    out->B(0, 1) = k.c(0);
+    out->B(0, 2) = k.c(1);
+    out->B(1, 0) = k.c(2);
+    out->B(1, 1) = Scalar(0);
+    out->B(1, 2) = k.c(3);
+    out->B(2, 0) = k.c(4);
+    out->B(2, 1) = k.c(5);
+    out->B(2, 2) = Scalar(0);
+    out->D(0, 0) = k.c(6);
+    out->D(0, 1) = k.c(7);
+    out->D(0, 2) = k.c(8);
+    out->D(1, 1) = k.c(9);
+    out->D(1, 2) = k.c(10);
+    out->D(2, 2) = k.c(11);
+    out->vecTrans(0) = k.c(14)*tmp2;
+    out->vecTrans(1) = k.c(14)*tmp4;
+    out->vecTrans(2) = k.c(14)*tmp5;
+    out->vecRot(0) = k.c(0)*tmp4 + k.c(1)*tmp5 - (omega_BN_B(1)*tmp7) + omega_BN_B(2)*tmp6;
+    out->vecRot(1) = k.c(2)*tmp2 + k.c(3)*tmp5 + omega_BN_B(0)*tmp7 - (omega_BN_B(2)*tmp8);
+    out->vecRot(2) = k.c(4)*tmp2 + k.c(5)*tmp4 - (omega_BN_B(0)*tmp6) + omega_BN_B(1)*tmp8;
+    out->A(1, 0) = out->A(0, 1);
+    out->A(2, 0) = out->A(0, 2);
+    out->A(2, 1) = out->A(1, 2);
+    out->D(1, 0) = out->D(0, 1);
+    out->D(2, 0) = out->D(0, 2);
+    out->D(2, 1) = out->D(1, 2);
+    out->C(0, 0) = out->B(0, 0);
+    out->C(1, 0) = out->B(0, 1);
+    out->C(2, 0) = out->B(0, 2);
+    out->C(0, 1) = out->B(1, 0);
+    out->C(1, 1) = out->B(1, 1);
+    out->C(2, 1) = out->B(1, 2);
+    out->C(0, 2) = out->B(2, 0);
+    out->C(1, 2) = out->B(2, 1);
+    out->C(2, 2) = out->B(2, 2);
   }
 
   // Mass, first moment and inertia about B with their B-frame rates.
@@ -155,66 +237,18 @@ struct RigidHub {
     out->angularMomentum_B(2) = p.mass*(p.r_BcB_B(0)*tmp4 - (p.r_BcB_B(1)*tmp5)) + tmp2;
   }
 
-  // Kane terms with this effector's coordinate eliminated (a division by the scalar M_qq): qDDot = ab * [rDDot_BN_B; omegaDot_BN_B] + c, and the contributions to the hub's A, B, C, D, vecTrans, vecRot.
-  // Total ops: 86, temporaries: 15
-  static void backSubstitution(const Params& p, const Coords& /*q*/, const Coords& /*qDot*/, const Vec3<Scalar>& omega_BN_B, BackSubTerms<Scalar, 0>* out) {
-    const Scalar tmp0 = p.mass*p.r_BcB_B(2);
-    const Scalar tmp1 = p.mass*p.r_BcB_B(1);
-    const Scalar tmp2 = p.mass*p.r_BcB_B(0);
-    const Scalar tmp3 = p.mass*(p.r_BcB_B(1)*p.r_BcB_B(1));
-    const Scalar tmp4 = p.mass*(p.r_BcB_B(2)*p.r_BcB_B(2));
-    const Scalar tmp5 = p.mass*(p.r_BcB_B(0)*p.r_BcB_B(0));
-    const Scalar tmp6 = omega_BN_B(0)*p.r_BcB_B(1) - (omega_BN_B(1)*p.r_BcB_B(0));
-    const Scalar tmp7 = -(omega_BN_B(0)*p.r_BcB_B(2)) + omega_BN_B(2)*p.r_BcB_B(0);
-    const Scalar tmp8 = omega_BN_B(1)*tmp6 - (omega_BN_B(2)*tmp7);
-    const Scalar tmp9 = omega_BN_B(1)*p.r_BcB_B(2) - (omega_BN_B(2)*p.r_BcB_B(1));
-    const Scalar tmp10 = -(omega_BN_B(0)*tmp6) + omega_BN_B(2)*tmp9;
-    const Scalar tmp11 = omega_BN_B(0)*tmp7 - (omega_BN_B(1)*tmp9);
-    const Scalar tmp12 = omega_BN_B(0)*p.I_Bc_B(0, 2) + omega_BN_B(1)*p.I_Bc_B(1, 2) + omega_BN_B(2)*p.I_Bc_B(2, 2);
-    const Scalar tmp13 = omega_BN_B(0)*p.I_Bc_B(0, 1) + omega_BN_B(1)*p.I_Bc_B(1, 1) + omega_BN_B(2)*p.I_Bc_B(1, 2);
-    const Scalar tmp14 = omega_BN_B(0)*p.I_Bc_B(0, 0) + omega_BN_B(1)*p.I_Bc_B(0, 1) + omega_BN_B(2)*p.I_Bc_B(0, 2);
-    out->A(0, 0) = p.mass;
-    out->A(0, 1) = Scalar(0);
-    out->A(0, 2) = Scalar(0);
-    out->A(1, 1) = p.mass;
-    out->A(1, 2) = Scalar(0);
-    out->A(2, 2) = p.mass;
-    out->B(0, 0) = Scalar(0);
-    out->B(0, 1) = tmp0;
-    out->B(0, 2) = -tmp1;
-    out->B(1, 0) = -tmp0;
-    out->B(1, 1) = Scalar(0);
-    out->B(1, 2) = tmp2;
-    out->B(2, 0) = tmp1;
-    out->B(2, 1) = -tmp2;
-    out->B(2, 2) = Scalar(0);
-    out->D(0, 0) = p.I_Bc_B(0, 0) + tmp3 + tmp4;
-    out->D(0, 1) = p.I_Bc_B(0, 1) - (p.r_BcB_B(0)*tmp1);
-    out->D(0, 2) = p.I_Bc_B(0, 2) - (p.r_BcB_B(0)*tmp0);
-    out->D(1, 1) = p.I_Bc_B(1, 1) + tmp4 + tmp5;
-    out->D(1, 2) = p.I_Bc_B(1, 2) - (p.r_BcB_B(1)*tmp0);
-    out->D(2, 2) = p.I_Bc_B(2, 2) + tmp3 + tmp5;
-    out->vecTrans(0) = -(p.mass*tmp8);
-    out->vecTrans(1) = -(p.mass*tmp10);
-    out->vecTrans(2) = -(p.mass*tmp11);
-    out->vecRot(0) = -(omega_BN_B(1)*tmp12) + omega_BN_B(2)*tmp13 + p.mass*p.r_BcB_B(2)*tmp10 - (tmp1*tmp11);
-    out->vecRot(1) = omega_BN_B(0)*tmp12 - (omega_BN_B(2)*tmp14) - (tmp0*tmp8) + tmp11*tmp2;
-    out->vecRot(2) = -(omega_BN_B(0)*tmp13) + omega_BN_B(1)*tmp14 + p.mass*p.r_BcB_B(1)*tmp8 - (tmp10*tmp2);
-    out->A(1, 0) = out->A(0, 1);
-    out->A(2, 0) = out->A(0, 2);
-    out->A(2, 1) = out->A(1, 2);
-    out->D(1, 0) = out->D(0, 1);
-    out->D(2, 0) = out->D(0, 2);
-    out->D(2, 1) = out->D(1, 2);
-    out->C(0, 0) = out->B(0, 0);
-    out->C(1, 0) = out->B(0, 1);
-    out->C(2, 0) = out->B(0, 2);
-    out->C(0, 1) = out->B(1, 0);
-    out->C(1, 1) = out->B(1, 1);
-    out->C(2, 1) = out->B(1, 2);
-    out->C(0, 2) = out->B(2, 0);
-    out->C(1, 2) = out->B(2, 1);
-    out->C(2, 2) = out->B(2, 2);
+  // Convenience forms that precompute the constants on every call.
+  static void kaneTerms(const Params& p, const Coords& q, const Coords& qDot,
+                        const Vec3<Scalar>& omega_BN_B, KaneTerms<Scalar, 0>* out) {
+    Constants k;
+    precompute(p, &k);
+    kaneTerms(p, k, q, qDot, omega_BN_B, out);
+  }
+  static void backSubstitution(const Params& p, const Coords& q, const Coords& qDot,
+                               const Vec3<Scalar>& omega_BN_B, BackSubTerms<Scalar, 0>* out) {
+    Constants k;
+    precompute(p, &k);
+    backSubstitution(p, k, q, qDot, omega_BN_B, out);
   }
 };
 
