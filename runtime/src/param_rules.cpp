@@ -4,80 +4,114 @@
 #include <Eigen/LU>
 #include <cmath>
 
+#include <backsub/scenario.h>  // formatRoundTrip
+
 namespace backsub {
 namespace {
 
-constexpr double kTolerance = 1e-9;  // SPEC section 4
+using gen::ParamRule;
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+const char* ruleName(ParamRule rule) {
+  switch (rule) {
+    case ParamRule::kAny: return "kAny";
+    case ParamRule::kPositive: return "kPositive";
+    case ParamRule::kNonNegative: return "kNonNegative";
+    case ParamRule::kUnitVector: return "kUnitVector";
+    case ParamRule::kRotation: return "kRotation";
+    case ParamRule::kInertia: return "kInertia";
+  }
+  return "unknown";
+}
+
+// A model declared a rule for a parameter of the wrong type: rejected rather than let through.
+std::string inapplicable(ParamRule rule, const char* kind) {
+  return std::string("rule ") + ruleName(rule) + " does not apply to a " + kind +
+         " (error in the effector model)";
+}
+
+std::string inertiaViolation(const Mat3& m) {
+  const double scale = m.cwiseAbs().maxCoeff();
+  if (!((m - m.transpose()).cwiseAbs().maxCoeff() <= kParamRuleTolerance * scale)) {
+    return "inertia not symmetric";
+  }
+  const Mat3 sym = 0.5 * (m + m.transpose());
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(sym, Eigen::EigenvaluesOnly);
+  const Vec3 moments = eig.eigenvalues();  // ascending
+  if (!(moments(0) > 0)) {
+    return "inertia not positive-definite (smallest principal moment " +
+           formatRoundTrip(moments(0)) + ")";
+  }
+  if (!(moments(2) <= moments(0) + moments(1) + kParamRuleTolerance * moments.sum())) {
+    return "principal moments " + formatRoundTrip(moments(0)) + ", " +
+           formatRoundTrip(moments(1)) + ", " + formatRoundTrip(moments(2)) +
+           " violate the triangle inequality";
+  }
+  return "";
+}
+
+std::string rotationViolation(const Mat3& m) {
+  const double orthoError = (m * m.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff();
+  const double det = m.determinant();
+  if (orthoError <= kParamRuleTolerance && std::abs(det - 1) <= kParamRuleTolerance) return "";
+  return "not orthonormal with determinant +1 (max |R R^T - I| = " + formatRoundTrip(orthoError) +
+         ", det = " + formatRoundTrip(det) + ", tolerance 1e-9)";
+}
 
 }  // namespace
 
-std::string ruleViolation(gen::ParamRule rule, double value) {
-  using gen::ParamRule;
-  if (!std::isfinite(value)) return "must be finite";
+std::string ruleViolation(ParamRule rule, double value) {
+  if (!std::isfinite(value)) return "must be a finite number";
   switch (rule) {
     case ParamRule::kAny:
       return "";
     case ParamRule::kPositive:
-      return value > 0 ? "" : "must be > 0";
+      return value > 0 ? "" : "must be > 0, is " + formatRoundTrip(value);
     case ParamRule::kNonNegative:
-      return value >= 0 ? "" : "must be >= 0";
+      return value >= 0 ? "" : "must be >= 0, is " + formatRoundTrip(value);
     case ParamRule::kUnitVector:
     case ParamRule::kRotation:
     case ParamRule::kInertia:
       break;
   }
-  return "rule does not apply to a scalar";
+  return inapplicable(rule, "number");
 }
 
-std::string ruleViolation(gen::ParamRule rule, const Eigen::Vector3d& value) {
-  using gen::ParamRule;
-  if (!value.allFinite()) return "must be finite";
+std::string ruleViolation(ParamRule rule, const Vec3& value) {
+  if (!value.allFinite()) return "must contain finite numbers only";
   switch (rule) {
     case ParamRule::kAny:
       return "";
-    case ParamRule::kUnitVector:
-      return std::abs(value.norm() - 1.0) <= kTolerance ? "" : "must be a unit vector";
+    case ParamRule::kUnitVector: {
+      const double norm = value.norm();
+      if (std::abs(norm - 1) <= kParamRuleTolerance) return "";
+      return "not a unit vector (norm " + formatRoundTrip(norm) + ", tolerance 1e-9)";
+    }
     case ParamRule::kPositive:
     case ParamRule::kNonNegative:
     case ParamRule::kRotation:
     case ParamRule::kInertia:
       break;
   }
-  return "rule does not apply to a vector";
+  return inapplicable(rule, "vector");
 }
 
-std::string ruleViolation(gen::ParamRule rule, const Eigen::Matrix3d& value) {
-  using gen::ParamRule;
-  if (!value.allFinite()) return "must be finite";
+std::string ruleViolation(ParamRule rule, const Mat3& value) {
+  if (!value.allFinite()) return "must contain finite numbers only";
   switch (rule) {
     case ParamRule::kAny:
       return "";
-    case ParamRule::kRotation: {
-      const double orthogonality =
-          (value * value.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-      if (orthogonality > kTolerance) return "must be orthonormal";
-      return std::abs(value.determinant() - 1.0) <= kTolerance ? "" : "must have determinant +1";
-    }
-    case ParamRule::kInertia: {
-      const double scale = value.cwiseAbs().maxCoeff();
-      if ((value - value.transpose()).cwiseAbs().maxCoeff() > kTolerance * scale) {
-        return "must be symmetric";
-      }
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(value, Eigen::EigenvaluesOnly);
-      const Eigen::Vector3d moments = eig.eigenvalues();  // ascending
-      if (!(moments(0) > 0)) return "must be positive-definite";
-      // A flat plate sits exactly on the bound, so allow rounding there.
-      if (moments(0) + moments(1) < moments(2) * (1.0 - kTolerance)) {
-        return "principal moments violate the triangle inequality";
-      }
-      return "";
-    }
+    case ParamRule::kRotation:
+      return rotationViolation(value);
+    case ParamRule::kInertia:
+      return inertiaViolation(value);
     case ParamRule::kPositive:
     case ParamRule::kNonNegative:
     case ParamRule::kUnitVector:
       break;
   }
-  return "rule does not apply to a matrix";
+  return inapplicable(rule, "matrix");
 }
 
 }  // namespace backsub

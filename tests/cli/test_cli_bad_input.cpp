@@ -187,6 +187,23 @@ std::vector<BadCase> badCases() {
   add("AbsTolNegative", [](json& j) { j["simulation"]["abs_tol"] = -1e-12; }, "simulation.abs_tol");
   add("GravityMuNegative", [](json& j) { j["gravity"]["mu"] = -1.0; }, "gravity.mu");
 
+  // Point-mass gravity is singular where the system center of mass sits on the central body.
+  auto hubOnly = [](json& j) {
+    j.erase("hinged_rigid_bodies");
+    j.erase("linear_spring_mass_dampers");
+    j["hub"]["sigma_BN"] = {0, 0, 0};
+  };
+  add("GravityCenterOfMassAtCentralBody", [hubOnly](json& j) {
+        hubOnly(j);
+        j["hub"]["r_BcB_B"] = {0, 0, 0};
+        j["hub"]["r_BN_N"] = {0, 0, 0};
+      }, "hub.r_BN_N");
+  add("GravityCenterOfMassOffsetOntoCentralBody", [hubOnly](json& j) {
+        hubOnly(j);
+        j["hub"]["r_BcB_B"] = {0.5, -0.25, 2};
+        j["hub"]["r_BN_N"] = {-0.5, 0.25, -2};
+      }, "hub.r_BN_N");
+
   // Whole-document problems name the file.
   addRaw("DuplicateKey", [](json& j) { j["hub"]["mass"] = "@RAW@"; }, "750, \"mass\": 750", "hub.mass");
   addText("TruncatedJson", mutated([](json&) {}).substr(0, 200), "@FILE@");
@@ -252,6 +269,35 @@ TEST(BadScenarioTable, TheGoodScenarioIsValid) {
   EXPECT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(r.out, "ok\n");
   EXPECT_EQ(r.err, "");
+}
+
+// Only the center of mass on the central body is singular: the hub's origin there, or gravity
+// off, is fine.
+TEST(BadScenarioTable, GravityRejectsOnlyACenterOfMassOnTheCentralBody) {
+  const TempDir dir;
+  auto validate = [&](const Mutation& m) {
+    writeFile(dir.file("s.json"), mutated(m));
+    return runBacksub({"validate", dir.file("s.json")});
+  };
+  const RunResult hubOriginAtN = validate([](json& j) { j["hub"]["r_BN_N"] = {0, 0, 0}; });
+  EXPECT_EQ(hubOriginAtN.exitCode, 0) << hubOriginAtN.err;
+  const RunResult gravityOff = validate([](json& j) {
+    j.erase("hinged_rigid_bodies");
+    j.erase("linear_spring_mass_dampers");
+    j["hub"]["r_BcB_B"] = {0, 0, 0};
+    j["hub"]["r_BN_N"] = {0, 0, 0};
+    j["gravity"]["mu"] = 0.0;
+  });
+  EXPECT_EQ(gravityOff.exitCode, 0) << gravityOff.err;
+  const RunResult singular = validate([](json& j) {
+    j.erase("hinged_rigid_bodies");
+    j.erase("linear_spring_mass_dampers");
+    j["hub"]["r_BcB_B"] = {0, 0, 0};
+    j["hub"]["r_BN_N"] = {0, 0, 0};
+  });
+  EXPECT_EQ(singular.exitCode, 2) << singular.err;
+  EXPECT_NE(singular.err.find("center of mass"), std::string::npos) << singular.err;
+  EXPECT_NE(singular.err.find("gravity.mu"), std::string::npos) << singular.err;
 }
 
 TEST(BadScenarioTable, ExistingOutputFilesSurviveARejectedRun) {
