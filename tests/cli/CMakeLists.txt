@@ -9,7 +9,8 @@ backsub_strict_warnings(backsub_scenario_tests)
 gtest_discover_tests(backsub_scenario_tests TEST_PREFIX "scenario." PROPERTIES TIMEOUT 60)
 
 if(TARGET backsub_cli)
-  add_executable(backsub_cli_tests cli_runner.cpp test_cli_bad_input.cpp test_cli_runs.cpp)
+  add_executable(backsub_cli_tests cli_runner.cpp test_all_scenarios.cpp test_cli_bad_input.cpp
+                                   test_cli_runs.cpp)
   target_link_libraries(backsub_cli_tests PRIVATE backsub::backsub nlohmann_json::nlohmann_json
                         GTest::gtest_main)
   target_compile_definitions(backsub_cli_tests PRIVATE

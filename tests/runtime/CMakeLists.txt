@@ -13,6 +13,7 @@ endfunction()
 backsub_runtime_test(runtime_tests
   test_api.cpp
   test_analytic.cpp
+  test_analytic_new_types.cpp
   test_conservation.cpp
   test_equivalence.cpp
   test_integrators.cpp
