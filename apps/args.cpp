@@ -35,8 +35,8 @@ bool isHelp(const std::string& arg) { return arg == "--help" || arg == "-h" || a
 const char* usageText() {
   return R"(usage: backsub <command> [options]
 
-Multibody spacecraft dynamics by back-substitution: a rigid hub with hinged panels and
-fuel-slosh particles (see SPEC.md for the physics and the scenario file format).
+Multibody spacecraft dynamics by back-substitution: a rigid hub with any mix of the generated
+effector types (SPEC.md: physics and scenario format; docs/effector-types.md: every type).
 
 commands:
   simulate [SCENARIO.json] [--out FILE.csv] [--final FILE.json] [--method M] [--json]

@@ -21,7 +21,7 @@ def build() -> Model:
     r_H1B_B = m.vector3("r_H1B_B", ANY, "hinge 1 point relative to B, m")
     dcm_H1B = m.matrix3("dcm_H1B", ROTATION, "hinge 1 frame from B; both hinge axes are h2")
     theta1 = m.coordinate("theta1", "panel 1 rotation about h2 from the hinge frame, rad")
-    theta2 = m.coordinate("theta2", "panel 2 rotation about s1_2 relative to panel 1, rad")
+    theta2 = m.coordinate("theta2", "panel 2 rotation about the hinge axis (s2 of panel 1) relative to panel 1, rad")
 
     S1 = m.fixed_frame(dcm_H1B).rotated(2, theta1.q)
     S2 = S1.rotated(2, theta2.q)
