@@ -1,4 +1,5 @@
-# cmake -P script: install, check the tree is relocatable, build and run the example against it.
+# cmake -P script: install, check the tree is relocatable, build and run the example against it;
+# then the same example with backsub as a subdirectory.
 file(REMOVE_RECURSE "${WORK_DIR}")
 set(prefix "${WORK_DIR}/prefix")
 
@@ -39,4 +40,17 @@ endif()
 string(REGEX MATCH "relative difference ([0-9.e+-]+)" _ "${run_output}")
 if(NOT CMAKE_MATCH_1 OR CMAKE_MATCH_1 GREATER 1e-10)
   message(FATAL_ERROR "back-substitution and QR disagree: ${CMAKE_MATCH_1}")
+endif()
+
+# add_subdirectory of the source tree, as a vendored dependency; tests, benchmarks and the CLI
+# must stay off there.
+run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/install/subdirectory" -B "${WORK_DIR}/subdir-build"
+    -DBACKSUB_SOURCE_DIR=${SOURCE_DIR} -DCMAKE_BUILD_TYPE=Release)
+if(EXISTS "${WORK_DIR}/subdir-build/backsub/tests" OR EXISTS "${WORK_DIR}/subdir-build/backsub/bench")
+  message(FATAL_ERROR "add_subdirectory(backsub) built its tests or benchmarks")
+endif()
+run(${CMAKE_COMMAND} --build "${WORK_DIR}/subdir-build" -j 2)
+run("${WORK_DIR}/subdir-build/panel_and_slosh")
+if(NOT run_output MATCHES "\n 10\\.00 ")
+  message(FATAL_ERROR "subdirectory build of the example printed no row for t = 10 s")
 endif()
