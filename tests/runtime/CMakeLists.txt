@@ -13,7 +13,10 @@ endfunction()
 backsub_runtime_test(runtime_tests
   test_api.cpp
   test_analytic.cpp
-  test_analytic_new_types.cpp
+  test_analytic_spinning_body.cpp
+  test_analytic_translating_body.cpp
+  test_analytic_dual_hinged_rigid_body.cpp
+  test_analytic_kinematics.cpp
   test_conservation.cpp
   test_equivalence.cpp
   test_integrators.cpp
