@@ -179,6 +179,11 @@ def _render_model(env, model: Model, derivation: kane.Derivation) -> str:
             "hub's A, B, C, D, vecTrans, vecRot.",
             reduced, {"A", "D"}, args, hot, printer, f"BackSubTerms<Scalar, {n}>",
             transposes={"C": "B"}, pool=pool))
+    functions.append(_emit(
+        "firstMoment", "Mass and first moment about B: what the center of mass needs (gravity).",
+        {"mass": derivation.mass_properties["mass"],
+         "firstMoment_B": derivation.mass_properties["firstMoment_B"]},
+        set(), args, ["p", "k", "q"], printer, "FirstMoment<Scalar>", pool=pool))
     functions.insert(0, _emit(
         "precompute", "Parameter-only subexpressions of the functions that take `k`.",
         {"c": pool.values()}, set(), args, ["p"], printer, "Constants"))

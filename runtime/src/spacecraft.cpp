@@ -312,23 +312,21 @@ void Spacecraft::massMatrix(const Eigen::VectorXd& x, Eigen::MatrixXd* M, Eigen:
 }
 
 void Spacecraft::firstMoment(const Eigen::VectorXd& x, double* mass, Vec3* firstMoment_B) const {
-  gen::MassProperties<double> props;
-  Hub::massProperties(hub_, HubCoords(), HubCoords(), &props);
-  *mass = props.mass;
-  *firstMoment_B = props.firstMoment_B;
+  gen::FirstMoment<double> sum;
+  Hub::firstMoment(hub_, hubConstants_, HubCoords(), &sum);
   forEachStore(stores_, [&](const auto& s) {
     using E = typename std::decay_t<decltype(s)>::Effector;
     constexpr int N = E::kNumCoords;
     for (std::size_t i = 0; i < s.params.size(); ++i) {
       const Eigen::Index offset = static_cast<Eigen::Index>(stateOffsetOfCoordinate(s.coordIndex[i]));
-      const typename E::Coords q = x.template segment<N>(offset);
-      const typename E::Coords qDot = x.template segment<N>(offset + N);
-      gen::MassProperties<double> p;
-      E::massProperties(s.params[i], q, qDot, &p);
-      *mass += p.mass;
-      *firstMoment_B += p.firstMoment_B;
+      gen::FirstMoment<double> part;
+      E::firstMoment(s.params[i], s.constants[i], x.template segment<N>(offset), &part);
+      sum.mass += part.mass;
+      sum.firstMoment_B += part.firstMoment_B;
     }
   });
+  *mass = sum.mass;
+  *firstMoment_B = sum.firstMoment_B;
 }
 
 Vec3 Spacecraft::gravity_N(const Eigen::VectorXd& x, const Mat3& dcm_BN) const {

@@ -26,12 +26,20 @@ void evaluateAll() {
   BackSubTerms<Scalar, E::kNumCoords> b;
   MassProperties<Scalar> mp;
   EnergyMomentum<Scalar> em;
+  FirstMoment<Scalar> fm;
+  typename E::Constants constants;
+  E::precompute(p, &constants);
+  E::firstMoment(p, constants, q, &fm);
   E::kaneTerms(p, q, qDot, omega, &k);
   E::backSubstitution(p, q, qDot, omega, &b);
   E::massProperties(p, q, qDot, &mp);
   E::energyMomentum(p, q, qDot, omega, omega, &em);
   EXPECT_TRUE(k.M_hh.allFinite() && b.A.allFinite() && mp.I_B.allFinite()) << E::kTypeName;
   EXPECT_GT(em.kineticEnergy, Scalar(0)) << E::kTypeName;
+  // Two generated paths to the same quantity (one with hoisted constants) must agree.
+  EXPECT_TRUE(Vec3<Scalar>(fm.mass, 0, 0).isApprox(Vec3<Scalar>(mp.mass, 0, 0))) << E::kTypeName;
+  EXPECT_TRUE(fm.firstMoment_B.isApprox(mp.firstMoment_B) ||
+              (fm.firstMoment_B - mp.firstMoment_B).norm() < Scalar(1e-5)) << E::kTypeName;
   EXPECT_EQ(k.M_hh, k.M_hh.transpose()) << E::kTypeName;
 }
 

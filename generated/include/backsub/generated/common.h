@@ -64,6 +64,13 @@ struct MassProperties {
   Mat3<Scalar> IPrime_B;
 };
 
+// The part of MassProperties that locates the center of mass.
+template <typename Scalar>
+struct FirstMoment {
+  Scalar mass;
+  Vec3<Scalar> firstMoment_B;  // sum of m_i r_iB_B
+};
+
 // Energy and momentum of an effector's bodies. Momenta use inertial velocities, B components;
 // angular momentum is about point B.
 template <typename Scalar>

@@ -356,6 +356,22 @@ struct DualHingedRigidBody {
     out->M_qq(1, 0) = out->M_qq(0, 1);
   }
 
+  // Mass and first moment about B: what the center of mass needs (gravity).
+  // Total ops: 58, temporaries: 7
+  static void firstMoment(const Params& p, const Constants& k, const Coords& q, FirstMoment<Scalar>* out) {
+    const Scalar tmp0 = std::sin(q(0));
+    const Scalar tmp1 = std::cos(q(0));
+    const Scalar tmp2 = k.c(8)*tmp0 + p.dcm_H1B(0, 0)*tmp1;
+    const Scalar tmp3 = std::cos(q(1));
+    const Scalar tmp4 = std::sin(q(1));
+    const Scalar tmp5 = k.c(5)*tmp0 + p.dcm_H1B(0, 1)*tmp1;
+    const Scalar tmp6 = k.c(1)*tmp0 + p.dcm_H1B(0, 2)*tmp1;
+    out->mass = k.c(0);
+    out->firstMoment_B(0) = p.mass1*(k.c(2)*tmp2 + p.r_H1B_B(0)) + p.mass2*(k.c(3)*(tmp2*tmp3 - (tmp4*(p.dcm_H1B(0, 0)*tmp0 + p.dcm_H1B(2, 0)*tmp1))) + k.c(4)*tmp2 + p.r_H1B_B(0));
+    out->firstMoment_B(1) = p.mass1*(k.c(2)*tmp5 + p.r_H1B_B(1)) + p.mass2*(k.c(3)*(tmp3*tmp5 - (tmp4*(p.dcm_H1B(0, 1)*tmp0 + p.dcm_H1B(2, 1)*tmp1))) + k.c(4)*tmp5 + p.r_H1B_B(1));
+    out->firstMoment_B(2) = p.mass1*(k.c(2)*tmp6 + p.r_H1B_B(2)) + p.mass2*(k.c(3)*(tmp3*tmp6 - (tmp4*(p.dcm_H1B(0, 2)*tmp0 + p.dcm_H1B(2, 2)*tmp1))) + k.c(4)*tmp6 + p.r_H1B_B(2));
+  }
+
   // Mass, first moment and inertia about B with their B-frame rates.
   // Total ops: 690, temporaries: 119
   static void massProperties(const Params& p, const Coords& q, const Coords& qDot, MassProperties<Scalar>* out) {

@@ -357,6 +357,17 @@ struct HingedRigidBody {
     out->C(2, 2) = out->B(2, 2);
   }
 
+  // Mass and first moment about B: what the center of mass needs (gravity).
+  // Total ops: 20, temporaries: 2
+  static void firstMoment(const Params& p, const Constants& k, const Coords& q, FirstMoment<Scalar>* out) {
+    const Scalar tmp0 = std::sin(q(0));
+    const Scalar tmp1 = std::cos(q(0));
+    out->mass = p.mass;
+    out->firstMoment_B(0) = p.mass*(k.c(1)*(k.c(5)*tmp0 + p.dcm_HB(0, 0)*tmp1) + p.r_HB_B(0));
+    out->firstMoment_B(1) = p.mass*(k.c(1)*(k.c(2)*tmp0 + p.dcm_HB(0, 1)*tmp1) + p.r_HB_B(1));
+    out->firstMoment_B(2) = p.mass*(k.c(1)*(k.c(0)*tmp0 + p.dcm_HB(0, 2)*tmp1) + p.r_HB_B(2));
+  }
+
   // Mass, first moment and inertia about B with their B-frame rates.
   // Total ops: 252, temporaries: 45
   static void massProperties(const Params& p, const Coords& q, const Coords& qDot, MassProperties<Scalar>* out) {

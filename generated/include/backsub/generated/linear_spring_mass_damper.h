@@ -259,6 +259,15 @@ struct LinearSpringMassDamper {
     out->C(2, 2) = out->B(2, 2);
   }
 
+  // Mass and first moment about B: what the center of mass needs (gravity).
+  // Total ops: 9, temporaries: 0
+  static void firstMoment(const Params& p, const Constants& /*k*/, const Coords& q, FirstMoment<Scalar>* out) {
+    out->mass = p.mass;
+    out->firstMoment_B(0) = p.mass*(p.p_hat_B(0)*q(0) + p.r_PB_B(0));
+    out->firstMoment_B(1) = p.mass*(p.p_hat_B(1)*q(0) + p.r_PB_B(1));
+    out->firstMoment_B(2) = p.mass*(p.p_hat_B(2)*q(0) + p.r_PB_B(2));
+  }
+
   // Mass, first moment and inertia about B with their B-frame rates.
   // Total ops: 55, temporaries: 13
   static void massProperties(const Params& p, const Coords& q, const Coords& qDot, MassProperties<Scalar>* out) {

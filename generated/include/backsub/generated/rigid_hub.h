@@ -183,6 +183,15 @@ struct RigidHub {
     out->C(2, 2) = out->B(2, 2);
   }
 
+  // Mass and first moment about B: what the center of mass needs (gravity).
+  // Total ops: 0, temporaries: 0
+  static void firstMoment(const Params& p, const Constants& k, const Coords& /*q*/, FirstMoment<Scalar>* out) {
+    out->mass = p.mass;
+    out->firstMoment_B(0) = k.c(3);
+    out->firstMoment_B(1) = k.c(4);
+    out->firstMoment_B(2) = k.c(0);
+  }
+
   // Mass, first moment and inertia about B with their B-frame rates.
   // Total ops: 21, temporaries: 5
   static void massProperties(const Params& p, const Coords& /*q*/, const Coords& /*qDot*/, MassProperties<Scalar>* out) {

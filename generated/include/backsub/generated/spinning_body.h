@@ -375,6 +375,17 @@ struct SpinningBody {
     out->C(2, 2) = out->B(2, 2);
   }
 
+  // Mass and first moment about B: what the center of mass needs (gravity).
+  // Total ops: 35, temporaries: 2
+  static void firstMoment(const Params& p, const Constants& k, const Coords& q, FirstMoment<Scalar>* out) {
+    const Scalar tmp0 = std::cos(q(0));
+    const Scalar tmp1 = std::sin(q(0));
+    out->mass = p.mass;
+    out->firstMoment_B(0) = p.mass*(k.c(8) + p.r_ScM_S(0)*(p.dcm_MB(0, 0)*tmp0 + p.dcm_MB(1, 0)*tmp1) + p.r_ScM_S(1)*(k.c(7)*tmp1 + p.dcm_MB(1, 0)*tmp0));
+    out->firstMoment_B(1) = p.mass*(k.c(9) + p.r_ScM_S(0)*(p.dcm_MB(0, 1)*tmp0 + p.dcm_MB(1, 1)*tmp1) + p.r_ScM_S(1)*(k.c(3)*tmp1 + p.dcm_MB(1, 1)*tmp0));
+    out->firstMoment_B(2) = p.mass*(k.c(1) + p.r_ScM_S(0)*(p.dcm_MB(0, 2)*tmp0 + p.dcm_MB(1, 2)*tmp1) + p.r_ScM_S(1)*(k.c(0)*tmp1 + p.dcm_MB(1, 2)*tmp0));
+  }
+
   // Mass, first moment and inertia about B with their B-frame rates.
   // Total ops: 267, temporaries: 50
   static void massProperties(const Params& p, const Coords& q, const Coords& qDot, MassProperties<Scalar>* out) {
