@@ -33,9 +33,25 @@ std::size_t stateOffsetOfCoordinate(std::size_t coordIndex) {
   return 12 + 2 * coordIndex;
 }
 
-void requireFinite(const Vec3& v, const char* field) {
-  if (!v.allFinite()) throw InputError(std::string(field) + ": must be finite");
+// Calls f(store, i, q, qDot) for every effector, in state order, with its coordinates and rates
+// read from the state vector x.
+template <class Stores, class F>
+void forEachEffectorState(Stores& stores, const Eigen::VectorXd& x, F&& f) {
+  forEachStore(stores, [&](auto& s) {
+    using E = typename std::decay_t<decltype(s)>::Effector;
+    constexpr int N = E::kNumCoords;
+    for (std::size_t i = 0; i < s.params.size(); ++i) {
+      const auto offset = static_cast<Eigen::Index>(stateOffsetOfCoordinate(s.coordIndex[i]));
+      const typename E::Coords q = x.template segment<N>(offset);
+      const typename E::Coords qDot = x.template segment<N>(offset + N);
+      f(s, i, q, qDot);
+    }
+  });
 }
+
+template <class Store>
+using EffectorOf = typename std::decay_t<Store>::Effector;
+
 
 }  // namespace
 
@@ -74,15 +90,14 @@ Spacecraft::Spacecraft(const HubParams& hub) : hub_(hub) {
 const HubParams& Spacecraft::hub() const { return hub_; }
 
 void Spacecraft::setExternalLoads(const Vec3& force_B, const Vec3& torque_B) {
-  requireFinite(force_B, "external.force_B");
-  requireFinite(torque_B, "external.torque_B");
+  checkParamRule("external.force_B", gen::ParamRule::kAny, force_B);
+  checkParamRule("external.torque_B", gen::ParamRule::kAny, torque_B);
   force_B_ = force_B;
   torque_B_ = torque_B;
 }
 
 void Spacecraft::setGravity(double mu) {
-  if (!std::isfinite(mu)) throw InputError("gravity.mu: must be finite");
-  if (mu < 0) throw InputError("gravity.mu: must be >= 0");
+  checkParamRule("gravity.mu", gen::ParamRule::kNonNegative, mu);
   mu_ = mu;
 }
 
@@ -203,22 +218,15 @@ void Spacecraft::solveBackSubstitution(const Eigen::VectorXd& x, Vec3* rDDot_BN_
   Vec3 vecTrans = hubTerms.vecTrans + force_B_;  // force_B acts through B
   Vec3 vecRot = hubTerms.vecRot + torque_B_;
 
-  forEachStore(stores_, [&](const auto& s) {
-    using E = typename std::decay_t<decltype(s)>::Effector;
-    constexpr int N = E::kNumCoords;
-    for (std::size_t i = 0; i < s.params.size(); ++i) {
-      const Eigen::Index offset = static_cast<Eigen::Index>(stateOffsetOfCoordinate(s.coordIndex[i]));
-      const typename E::Coords q = x.template segment<N>(offset);
-      const typename E::Coords qDot = x.template segment<N>(offset + N);
-      auto& terms = s.backSub[i];
-      E::backSubstitution(s.params[i], s.constants[i], q, qDot, omega_BN_B, &terms);
-      A += terms.A;
-      B += terms.B;
-      C += terms.C;
-      D += terms.D;
-      vecTrans += terms.vecTrans;
-      vecRot += terms.vecRot;
-    }
+  forEachEffectorState(stores_, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
+    auto& terms = s.backSub[i];
+    EffectorOf<decltype(s)>::backSubstitution(s.params[i], s.constants[i], q, qDot, omega_BN_B, &terms);
+    A += terms.A;
+    B += terms.B;
+    C += terms.C;
+    D += terms.D;
+    vecTrans += terms.vecTrans;
+    vecRot += terms.vecRot;
   });
 
   // Schur complement (paper eqs. 51-52). A is the system mass times identity plus the effectors'
@@ -253,23 +261,18 @@ void Spacecraft::assemble(const Eigen::VectorXd& x, Eigen::MatrixXd* M, Eigen::V
   f->head<3>() += force_B_;
   f->segment<3>(3) += torque_B_;
 
-  forEachStore(stores_, [&](const auto& s) {
-    using E = typename std::decay_t<decltype(s)>::Effector;
+  forEachEffectorState(stores_, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
+    using E = EffectorOf<decltype(s)>;
     constexpr int N = E::kNumCoords;
-    for (std::size_t i = 0; i < s.params.size(); ++i) {
-      const Eigen::Index offset = static_cast<Eigen::Index>(stateOffsetOfCoordinate(s.coordIndex[i]));
-      const typename E::Coords q = x.template segment<N>(offset);
-      const typename E::Coords qDot = x.template segment<N>(offset + N);
-      auto& terms = s.kane[i];
-      E::kaneTerms(s.params[i], s.constants[i], q, qDot, omega_BN_B, &terms);
-      const Eigen::Index row = 6 + static_cast<Eigen::Index>(s.coordIndex[i]);
-      M->template topLeftCorner<6, 6>() += terms.M_hh;
-      M->template block<N, 6>(row, 0) = terms.M_qh;
-      M->template block<6, N>(0, row) = terms.M_qh.transpose();
-      M->template block<N, N>(row, row) = terms.M_qq;
-      f->template head<6>() += terms.f_h;
-      f->template segment<N>(row) = terms.f_q;
-    }
+    auto& terms = s.kane[i];
+    E::kaneTerms(s.params[i], s.constants[i], q, qDot, omega_BN_B, &terms);
+    const Eigen::Index row = 6 + static_cast<Eigen::Index>(s.coordIndex[i]);
+    M->template topLeftCorner<6, 6>() += terms.M_hh;
+    M->template block<N, 6>(row, 0) = terms.M_qh;
+    M->template block<6, N>(0, row) = terms.M_qh.transpose();
+    M->template block<N, N>(row, row) = terms.M_qq;
+    f->template head<6>() += terms.f_h;
+    f->template segment<N>(row) = terms.f_q;
   });
 }
 
@@ -314,16 +317,11 @@ void Spacecraft::massMatrix(const Eigen::VectorXd& x, Eigen::MatrixXd* M, Eigen:
 void Spacecraft::firstMoment(const Eigen::VectorXd& x, double* mass, Vec3* firstMoment_B) const {
   gen::FirstMoment<double> sum;
   Hub::firstMoment(hub_, hubConstants_, HubCoords(), &sum);
-  forEachStore(stores_, [&](const auto& s) {
-    using E = typename std::decay_t<decltype(s)>::Effector;
-    constexpr int N = E::kNumCoords;
-    for (std::size_t i = 0; i < s.params.size(); ++i) {
-      const Eigen::Index offset = static_cast<Eigen::Index>(stateOffsetOfCoordinate(s.coordIndex[i]));
-      gen::FirstMoment<double> part;
-      E::firstMoment(s.params[i], s.constants[i], x.template segment<N>(offset), &part);
-      sum.mass += part.mass;
-      sum.firstMoment_B += part.firstMoment_B;
-    }
+  forEachEffectorState(stores_, x, [&](const auto& s, std::size_t i, const auto& q, const auto&) {
+    gen::FirstMoment<double> part;
+    EffectorOf<decltype(s)>::firstMoment(s.params[i], s.constants[i], q, &part);
+    sum.mass += part.mass;
+    sum.firstMoment_B += part.firstMoment_B;
   });
   *mass = sum.mass;
   *firstMoment_B = sum.firstMoment_B;
@@ -376,16 +374,8 @@ Diagnostics Spacecraft::diagnostics(const Eigen::VectorXd& x) const {
   };
   auto forEachBody = [&](auto&& visit) {
     visit(Hub(), hub_, HubCoords(), HubCoords());
-    forEachStore(stores_, [&](const auto& s) {
-      using E = typename std::decay_t<decltype(s)>::Effector;
-      constexpr int N = E::kNumCoords;
-      for (std::size_t i = 0; i < s.params.size(); ++i) {
-        const Eigen::Index offset =
-            static_cast<Eigen::Index>(stateOffsetOfCoordinate(s.coordIndex[i]));
-        const typename E::Coords q = x.template segment<N>(offset);
-        const typename E::Coords qDot = x.template segment<N>(offset + N);
-        visit(E(), s.params[i], q, qDot);
-      }
+    forEachEffectorState(stores_, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
+      visit(EffectorOf<decltype(s)>(), s.params[i], q, qDot);
     });
   };
   forEachBody(visitBody);
