@@ -1,4 +1,5 @@
 #include <backsub/integrators.h>
+#include <backsub/param_rules.h>
 
 #include <backsub/errors.h>
 #include <backsub/mrp.h>
@@ -53,20 +54,15 @@ double stepEndTime(long i, long n, double dt, double duration) {
 }
 
 void validate(const IntegratorSettings& s, double duration, int outputEvery) {
-  if (!(std::isfinite(s.dt) && s.dt > 0)) throw InputError("simulation.dt: must be > 0");
-  if (!(std::isfinite(duration) && duration >= 0)) {
-    throw InputError("simulation.duration: must be >= 0");
-  }
+  checkParamRule("simulation.dt", gen::ParamRule::kPositive, s.dt);
+  checkParamRule("simulation.duration", gen::ParamRule::kNonNegative, duration);
   if (s.kind == IntegratorSettings::Kind::kRK4 && outputEvery < 1) {
     throw InputError("simulation.output_every: must be >= 1");
   }
   if (s.kind == IntegratorSettings::Kind::kRKF45) {
-    if (!(std::isfinite(s.relTol) && s.relTol >= 0)) {
-      throw InputError("simulation.rel_tol: must be >= 0");
-    }
-    if (!(std::isfinite(s.absTol) && s.absTol >= 0)) {
-      throw InputError("simulation.abs_tol: must be >= 0");
-    }
+    // One of the two tolerances may be 0 (pure relative or pure absolute control).
+    checkParamRule("simulation.rel_tol", gen::ParamRule::kNonNegative, s.relTol);
+    checkParamRule("simulation.abs_tol", gen::ParamRule::kNonNegative, s.absTol);
     if (s.relTol == 0 && s.absTol == 0) {
       throw InputError("simulation.rel_tol: rel_tol and abs_tol must not both be 0");
     }
