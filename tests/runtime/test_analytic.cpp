@@ -9,6 +9,7 @@
 #include <iostream>
 #include <vector>
 
+#include "analytic_support.h"
 #include "random_system.h"
 
 namespace backsub {
@@ -73,29 +74,8 @@ TEST(TorqueFreeHub, PrincipalAxisSpinKeepsItsRate) {
   EXPECT_LT((x.segment<3>(9) - s.omega_BN_B).norm(), 1e-12);
 }
 
-// Zero crossings of a time history, linearly interpolated; returns the mean angular frequency.
-double measuredFrequency(const std::vector<double>& t, const std::vector<double>& q) {
-  std::vector<double> crossings;
-  for (std::size_t i = 1; i < q.size(); ++i) {
-    if ((q[i - 1] < 0) != (q[i] < 0)) {
-      crossings.push_back(t[i - 1] - q[i - 1] * (t[i] - t[i - 1]) / (q[i] - q[i - 1]));
-    }
-  }
-  EXPECT_GE(crossings.size(), 6u);
-  const double halfPeriod = (crossings.back() - crossings.front()) / double(crossings.size() - 1);
-  return M_PI / halfPeriod;
-}
-
-template <class Record>
-void run(const Spacecraft& sc, Eigen::VectorXd x, double duration, Record record) {
-  IntegratorSettings settings;
-  settings.dt = 1e-3;
-  integrate(sc, Method::kBackSubstitution, settings, duration, 1, &x,
-            [&](double t, const Eigen::VectorXd& y) {
-              record(t, y);
-              return true;
-            });
-}
+using analytic_support::measuredFrequency;
+using analytic_support::run;
 
 HubParams veryHeavyHub() {
   HubParams hub;
