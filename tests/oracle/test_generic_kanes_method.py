@@ -23,10 +23,11 @@ import mpmath
 import numpy as np
 import pytest
 
+from oracle_common import DIAG_KEYS, TOL, block_report, rel_err, run_dump, to_np
+
 import model_bridge as mb
 
 SEEDS = [1, 2, 3]
-TOL = 1e-12
 METHODS = ["backsub", "householder-qr", "col-piv-qr", "lu", "ldlt"]
 MIXED = "mixed"
 PER_TYPE_COUNT = 2
@@ -156,36 +157,10 @@ def random_description(system, seed):
     return desc
 
 
-# ------------------------------------------------------------------ helpers
-def rel_err(a, b):
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    nb = np.linalg.norm(b)
-    return float(np.linalg.norm(a - b) / nb) if nb > 0 else float(np.linalg.norm(a - b))
-
-
-def to_np(m):
-    return np.array(m.tolist(), dtype=float)
-
-
-def block_report(a, b):
-    """Largest entrywise differences, for failure messages."""
-    a, b = np.atleast_2d(np.asarray(a, float)), np.atleast_2d(np.asarray(b, float))
-    d = np.abs(a - b)
-    idx = np.dstack(np.unravel_index(np.argsort(-d, axis=None)[:6], d.shape))[0]
-    return "; ".join(f"[{i},{j}] ours={a[i, j]:.17g} kane={b[i, j]:.17g}" for i, j in idx)
-
-
 def record(system, quantity, err):
     """Largest relative difference per system and quantity (printed by conftest at the end)."""
     key = (system.name, quantity)
     mb.REPORT[key] = max(mb.REPORT.get(key, 0.0), err)
-
-
-def run_dump(exe, desc):
-    proc = subprocess.run([exe], input=json.dumps(desc), capture_output=True, text=True,
-                          timeout=60)
-    assert proc.returncode == 0, f"oracle_dump failed ({proc.returncode}): {proc.stderr}"
-    return json.loads(proc.stdout)
 
 
 class Case:
@@ -371,18 +346,6 @@ def test_mass_matrix_symmetric_positive_definite(case):
     assert kasym < mpmath.mpf("1e-14"), f"Kane M not symmetric: {kasym}"
     np.linalg.cholesky((M + M.T) / 2)  # raises LinAlgError unless positive definite
     assert np.linalg.eigvalsh((M + M.T) / 2).min() > 0
-
-
-DIAG_KEYS = [
-    ("totalEnergy", "T"),
-    ("angularMomentum_N", "H_N"),
-    ("rotationalEnergy", "Trot"),
-    ("rotationalAngularMomentum_N", "Hrot_N"),
-    ("orbitalEnergy", "Torb"),
-    ("orbitalAngularMomentum_N", "Horb_N"),
-    ("mass", "mass"),
-    ("r_CN_N", "r_CN_N"),
-]
 
 
 @pytest.mark.parametrize("ours,theirs", DIAG_KEYS, ids=[k for k, _ in DIAG_KEYS])

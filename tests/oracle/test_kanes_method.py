@@ -22,19 +22,17 @@ Tolerances (normwise, ||a - b|| <= tol ||b||, Frobenius/2-norm):
   of a backward-stable solve, cond2(M) * 1e-15, so that the tolerance is justified, not loose.
 """
 
-import json
 import os
-import subprocess
-import time
 
 import mpmath
 import numpy as np
 import pytest
 
+from oracle_common import DIAG_KEYS, TOL, block_report, rel_err, run_dump, to_np
+
 import kane_model
 
 SEEDS = [1, 2, 3]
-TOL = 1e-12
 N_HINGED, N_SLOSH = 2, 2
 N_DOF = 6 + N_HINGED + N_SLOSH
 
@@ -115,25 +113,6 @@ def random_description(seed):
     return desc
 
 
-# ------------------------------------------------------------------ helpers
-def rel_err(a, b):
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    nb = np.linalg.norm(b)
-    return float(np.linalg.norm(a - b) / nb) if nb > 0 else float(np.linalg.norm(a - b))
-
-
-def to_np(m):
-    return np.array(m.tolist(), dtype=float)
-
-
-def block_report(a, b):
-    """Largest entrywise differences, for failure messages."""
-    a, b = np.atleast_2d(np.asarray(a, float)), np.atleast_2d(np.asarray(b, float))
-    d = np.abs(a - b)
-    idx = np.dstack(np.unravel_index(np.argsort(-d, axis=None)[:6], d.shape))[0]
-    return "; ".join(f"[{i},{j}] ours={a[i, j]:.17g} kane={b[i, j]:.17g}" for i, j in idx)
-
-
 @pytest.fixture(scope="module")
 def model():
     kane_model.check_sympy_conventions()
@@ -147,13 +126,6 @@ def dump_exe():
         pytest.fail("BACKSUB_ORACLE_DUMP is not set (ctest sets it to the oracle_dump executable)")
     assert os.access(exe, os.X_OK), f"BACKSUB_ORACLE_DUMP={exe} is not executable"
     return exe
-
-
-def run_dump(exe, desc):
-    proc = subprocess.run([exe], input=json.dumps(desc), capture_output=True, text=True,
-                          timeout=60)
-    assert proc.returncode == 0, f"oracle_dump failed ({proc.returncode}): {proc.stderr}"
-    return json.loads(proc.stdout)
 
 
 class Case:
@@ -274,18 +246,6 @@ def test_mass_matrix_symmetric_positive_definite(case):
     assert kasym < mpmath.mpf("1e-30"), f"Kane M not symmetric: {kasym}"
     np.linalg.cholesky((M + M.T) / 2)  # raises LinAlgError unless positive definite
     assert np.linalg.eigvalsh((M + M.T) / 2).min() > 0
-
-
-DIAG_KEYS = [
-    ("totalEnergy", "T"),
-    ("angularMomentum_N", "H_N"),
-    ("rotationalEnergy", "Trot"),
-    ("rotationalAngularMomentum_N", "Hrot_N"),
-    ("orbitalEnergy", "Torb"),
-    ("orbitalAngularMomentum_N", "Horb_N"),
-    ("mass", "mass"),
-    ("r_CN_N", "r_CN_N"),
-]
 
 
 @pytest.mark.parametrize("ours,theirs", DIAG_KEYS, ids=[k for k, _ in DIAG_KEYS])
