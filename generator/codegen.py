@@ -98,16 +98,18 @@ def _arguments(model: Model) -> dict:
     }
 
 
-def _entries(name: str, matrix: sp.Matrix, symmetric: bool):
-    """(C++ lvalue, expression, mirror lvalue or None) for each entry to compute."""
+def _entries(name: str, matrix, symmetric: bool):
+    """(C++ lvalue, expression, mirror lvalue or None) for each entry to compute. A scalar
+    expression is a Scalar field; a matrix is an Eigen member indexed per entry."""
+    if not isinstance(matrix, sp.MatrixBase):
+        yield f"out->{name}", matrix, None
+        return
     rows, cols = matrix.shape
     for i in range(rows):
         for j in range(cols):
             if symmetric and j < i:
                 continue
-            if rows * cols == 1 and name in ("mass", "kineticEnergy", "potentialEnergy"):
-                lhs = f"out->{name}"
-            elif cols == 1:
+            if cols == 1:
                 lhs = f"out->{name}({i})"
             else:
                 lhs = f"out->{name}({i}, {j})"

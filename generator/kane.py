@@ -94,15 +94,15 @@ def derive(model: Model) -> Derivation:
         "f_q": f[6:, :],
     }
     mass_properties = {
-        "mass": sp.Matrix([mass]),
+        "mass": sp.sympify(mass),
         "firstMoment_B": first_moment,
         "firstMomentPrime_B": _rate(first_moment, q, u),
         "I_B": inertia_B,
         "IPrime_B": _rate(inertia_B, q, u),
     }
     energy_momentum = {
-        "kineticEnergy": sp.Matrix([kinetic]),
-        "potentialEnergy": sp.Matrix([model.potential]),
+        "kineticEnergy": sp.sympify(kinetic),
+        "potentialEnergy": sp.sympify(model.potential),
         "linearMomentum_B": momentum,
         "angularMomentum_B": angular_momentum,
     }
