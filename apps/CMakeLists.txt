@@ -11,6 +11,7 @@ configure_file(default_scenario.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/default_scen
 add_executable(backsub_cli
   main.cpp
   args.cpp
+  method_names.cpp
   simulate.cpp
   report.cpp
   inspect.cpp

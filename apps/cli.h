@@ -5,7 +5,9 @@
 #include <vector>
 
 #include <backsub/errors.h>
-#include <backsub/spacecraft.h>
+#include <backsub/evaluator.h>
+
+#include "method_names.h"
 
 namespace backsub::cli {
 

@@ -12,24 +12,24 @@ namespace backsub::cli {
 
 int runDerivatives(const Options& o) {
   const Input input = loadInput(o.scenarioPath);
-  const std::unique_ptr<Spacecraft> sc = buildSpacecraft(input.scenario);
-  const Eigen::VectorXd x = initialState(input.scenario, *sc);
+  const Model model = buildModel(input.scenario);
+  const Eigen::VectorXd x = initialState(input.scenario, model);
   Eigen::VectorXd xDot(x.size());
-  sc->derivatives(x, &xDot, o.method);
+  Evaluator(model, o.method).derivatives(x, &xDot);
   if (!xDot.allFinite()) {
     throw std::runtime_error(input.name + ": the state derivative is not finite (singular system?)");
   }
 
   Json out = Json::object();
-  out["hub"] = Json{{"rDDot_BN_N", toJson(xDot.segment<3>(3))},
-                    {"omegaDot_BN_B", toJson(xDot.segment<3>(9))}};
+  out["hub"] = Json{{"rDDot_BN_N", toJson(xDot.segment<3>(StateLayout::kVelocity))},
+                    {"omegaDot_BN_B", toJson(xDot.segment<3>(StateLayout::kRate))}};
   for (const char* list : effectorListNames()) {
     out[list] = Json::array();
     const std::size_t count = effectorCount(input.scenario, list);
     for (std::size_t i = 0; i < count; ++i) out[list].push_back(Json::object());
   }
   // Coordinate slots come in state order; a second derivative sits at the rate's index in xDot.
-  for (const CoordinateSlot& slot : coordinateSlots(input.scenario, *sc)) {
+  for (const CoordinateSlot& slot : model.layout().coordinateSlots()) {
     out[slot.listName][slot.index][std::string(slot.name) + "_ddot"] =
         xDot(static_cast<Eigen::Index>(slot.rateOffset));
   }
@@ -40,8 +40,8 @@ int runDerivatives(const Options& o) {
 
 int runValidate(const Options& o) {
   const Input input = loadInput(o.scenarioPath);
-  // The Spacecraft checks its parameters too; building it proves the scenario is usable.
-  buildSpacecraft(input.scenario);
+  // The model checks its parameters too; building it proves the scenario is usable.
+  buildModel(input.scenario);
   std::cout << "ok\n";
   return 0;
 }

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include <backsub/spacecraft.h>
+#include <backsub/model.h>
 
 namespace backsub::cli {
 

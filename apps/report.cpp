@@ -1,5 +1,7 @@
 #include "report.h"
 
+#include "cli.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

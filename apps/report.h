@@ -4,6 +4,7 @@
 #include <iosfwd>
 #include <string>
 
+#include <backsub/diagnostics.h>
 #include <backsub/integrators.h>
 #include <backsub/scenario.h>
 

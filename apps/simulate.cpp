@@ -66,17 +66,9 @@ void checkOutputPaths(const Options& o) {
   }
 }
 
-std::vector<std::string> csvColumns(const Scenario& s, const Spacecraft& sc) {
-  std::vector<std::string> state(sc.stateSize());
-  const char* hub[] = {"r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B"};
-  for (std::size_t i = 0; i < 12; ++i) state[i] = std::string(hub[i / 3]) + "_" + std::to_string(i % 3);
-  for (const CoordinateSlot& slot : coordinateSlots(s, sc)) {
-    const std::string prefix =
-        std::string(slot.listName) + "_" + std::to_string(slot.index) + "_" + slot.name;
-    state[slot.offset] = prefix;
-    state[slot.rateOffset] = prefix + "_dot";
-  }
+std::vector<std::string> csvColumns(const Model& model) {
   std::vector<std::string> columns{"t"};
+  const std::vector<std::string> state = model.layout().stateNames();
   columns.insert(columns.end(), state.begin(), state.end());
   for (const char* prefix : {"", "rotational_", "orbital_"}) {
     columns.push_back(std::string(prefix) + (*prefix ? "energy" : "total_energy"));
@@ -122,14 +114,14 @@ int runSimulate(const Options& o) {
   const Input input = loadInput(o.scenarioPath);
   checkOutputPaths(o);
   const Scenario& scenario = input.scenario;
-  const std::unique_ptr<Spacecraft> sc = buildSpacecraft(scenario);
-  Eigen::VectorXd x = initialState(scenario, *sc);
+  const Model model = buildModel(scenario);
+  Eigen::VectorXd x = initialState(scenario, model);
 
   // 2. Outputs under temporary names; their destructors remove them if anything below throws.
   std::optional<AtomicOutputFile> csv, final;
   if (!o.outPath.empty()) {
     csv.emplace(o.outPath);
-    csv->write(join(csvColumns(scenario, *sc)));
+    csv->write(join(csvColumns(model)));
   }
   if (!o.finalPath.empty()) final.emplace(o.finalPath);
 
@@ -150,7 +142,7 @@ int runSimulate(const Options& o) {
         throw std::runtime_error("the simulation diverged: non-finite state at t = " +
                                  std::to_string(t) + " s");
       }
-      const Diagnostics d = sc->diagnostics(state);
+      const Diagnostics d = diagnostics(model, state);
       report.conservation.add(d);
       if (csv) csv->write(csvRow(t, state, d));
       report.finalTime = t;
@@ -159,7 +151,8 @@ int runSimulate(const Options& o) {
       return gInterrupted == 0;
     };
     const auto start = Clock::now();
-    report.stats = integrate(*sc, o.method, sim.integrator, sim.duration, sim.outputEvery, &x, onOutput);
+    Evaluator evaluator(model, o.method);
+    report.stats = integrate(evaluator, sim.integrator, sim.duration, sim.outputEvery, &x, onOutput);
     report.wallTime = std::chrono::duration<double>(Clock::now() - start).count();
   }
   report.outputTime = std::chrono::duration<double>(outputTime).count();
@@ -168,7 +161,7 @@ int runSimulate(const Options& o) {
 
   // 4. Outputs complete: close both before renaming either, so a write error leaves neither.
   report.finalScenario = scenario;
-  setInitialState(&report.finalScenario, *sc, x);
+  setInitialState(&report.finalScenario, model, x);
   if (final) final->write(scenarioToJson(report.finalScenario));
   if (csv) csv->close();
   if (final) final->close();

@@ -1,7 +1,8 @@
 // One full derivative evaluation (state in, every acceleration out) by back-substitution and by
 // the full mass matrix with four Eigen solvers, over the paper's (Ns, Np) grid.
 #include <backsub/integrators.h>
-#include <backsub/spacecraft.h>
+#include <backsub/backsub.h>
+#include <backsub/full_matrix.h>
 
 #include <benchmark/benchmark.h>
 
@@ -23,13 +24,13 @@ Eigen::Matrix3d randomRotation(std::mt19937_64& rng) {
 }
 
 // Plausible hardware: 750 kg hub, 50-100 kg panels 1-2 m out, 5-20 kg slosh masses.
-backsub::Spacecraft makeSpacecraft(int numPanels, int numSlosh, std::mt19937_64& rng) {
+backsub::Model makeSpacecraft(int numPanels, int numSlosh, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   backsub::HubParams hub;
   hub.mass = 750.0;
   hub.I_Bc_B = Eigen::Vector3d(900.0, 800.0, 600.0).asDiagonal();
   hub.r_BcB_B = Eigen::Vector3d(0.01, -0.02, 0.05);
-  backsub::Spacecraft sc(hub);
+  backsub::Model sc(hub);
   for (int i = 0; i < numPanels; ++i) {
     HingedRigidBody<double>::Params p;
     p.mass = 50.0 + 50.0 * u(rng);
@@ -54,41 +55,43 @@ backsub::Spacecraft makeSpacecraft(int numPanels, int numSlosh, std::mt19937_64&
   return sc;
 }
 
-Eigen::VectorXd makeState(const backsub::Spacecraft& sc, std::mt19937_64& rng) {
+Eigen::VectorXd makeState(const backsub::Model& sc, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   backsub::HubState hub;
   hub.r_BN_N = Eigen::Vector3d(7.0e6, 1.0e5, -2.0e5);
   hub.v_BN_N = Eigen::Vector3d(0.0, 7.5e3, 10.0);
   hub.sigma_BN = Eigen::Vector3d(0.1, -0.2, 0.3);
   hub.omega_BN_B = Eigen::Vector3d(0.05, -0.03, 0.08);
-  Eigen::VectorXd x = sc.packHubState(hub);
+  Eigen::VectorXd x = sc.layout().pack(hub);
   for (Eigen::Index i = 12; i < x.size(); ++i) x[i] = 0.05 * u(rng);
   return x;
 }
 
 void derivativeEvaluation(benchmark::State& state, Method method) {
   std::mt19937_64 rng(20261213);
-  const backsub::Spacecraft sc =
+  const backsub::Model sc =
       makeSpacecraft(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), rng);
   const Eigen::VectorXd x = makeState(sc, rng);
-  Eigen::VectorXd xDot(sc.stateSize());
+  Eigen::VectorXd xDot(sc.layout().size());
+  backsub::Evaluator evaluator(sc, method);
   for (auto _ : state) {
-    sc.derivatives(x, &xDot, method);
+    evaluator.derivatives(x, &xDot);
     benchmark::DoNotOptimize(xDot.data());
     benchmark::ClobberMemory();
   }
-  state.counters["dof"] = static_cast<double>(6 + sc.numCoordinates());
+  state.counters["dof"] = static_cast<double>(sc.layout().numAccelerations());
 }
 
 void rk4Step(benchmark::State& state) {
   std::mt19937_64 rng(20261213);
-  const backsub::Spacecraft sc =
+  const backsub::Model sc =
       makeSpacecraft(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), rng);
   Eigen::VectorXd x = makeState(sc, rng);
   const Eigen::VectorXd x0 = x;
   backsub::RK4Workspace ws;
+  backsub::Evaluator evaluator(sc);
   for (auto _ : state) {
-    backsub::rk4Step(sc, Method::kBackSubstitution, 1e-3, &x, &ws);
+    backsub::rk4Step(evaluator, 1e-3, &x, &ws);
     benchmark::DoNotOptimize(x.data());
     state.PauseTiming();
     x = x0;

@@ -2,7 +2,8 @@
 
 SymPy's CXX17 printer writes double literals (1.0/3.0), std::pow(x, 2) and M_PI; inside a Scalar
 template those silently promote float code to double and cost a library call. This subclass casts
-every literal to Scalar, expands small integer powers into products and maps symbols to accessors.
+every literal to Scalar, expands small integer powers into products, maps symbols to accessors
+and calls math functions unqualified, so that any Scalar type with its own sin/cos/sqrt works.
 """
 from __future__ import annotations
 
@@ -11,6 +12,10 @@ from sympy.printing.cxx import CXX17CodePrinter
 
 
 class ScalarPrinter(CXX17CodePrinter):
+    # Math functions unqualified: common.h brings std's into backsub::gen, and argument-dependent
+    # lookup finds those of other scalar types (Eigen's AutoDiffScalar, SIMD batches).
+    _ns = ""
+
     def __init__(self, names: dict[sp.Symbol, str]):
         super().__init__()
         self._names = names
@@ -41,10 +46,10 @@ class ScalarPrinter(CXX17CodePrinter):
         if exp == -1:
             return f"(Scalar(1) / {b})"
         if exp == sp.Rational(1, 2):
-            return f"std::sqrt({self._print(base)})"
+            return f"sqrt({self._print(base)})"
         if exp == -sp.Rational(1, 2):
-            return f"(Scalar(1) / std::sqrt({self._print(base)}))"
-        return f"std::pow({self._print(base)}, {self._print(exp)})"
+            return f"(Scalar(1) / sqrt({self._print(base)}))"
+        return f"pow({self._print(base)}, {self._print(exp)})"
 
     def _print_Mul(self, expr):
         # -1 * x prints as -x, not Scalar(-1)*x.

@@ -69,7 +69,7 @@ void validate(const IntegratorSettings& s, double duration, int outputEvery) {
   }
 }
 
-IntegrationStats integrateRK4(const Spacecraft& sc, Method method, const IntegratorSettings& s,
+IntegrationStats integrateRK4(Evaluator& f, const IntegratorSettings& s,
                               double duration, int outputEvery, Eigen::VectorXd* x,
                               const OutputCallback& output) {
   IntegrationStats stats;
@@ -77,7 +77,7 @@ IntegrationStats integrateRK4(const Spacecraft& sc, Method method, const Integra
   const long n = countSteps(duration, s.dt);
   for (long i = 1; i <= n; ++i) {
     const double h = i == n ? duration - static_cast<double>(n - 1) * s.dt : s.dt;
-    rk4Step(sc, method, h, x, &ws);
+    rk4Step(f, h, x, &ws);
     ++stats.steps;
     stats.derivativeCalls += 4;
     const double t = stepEndTime(i, n, s.dt, duration);
@@ -87,7 +87,7 @@ IntegrationStats integrateRK4(const Spacecraft& sc, Method method, const Integra
   return stats;
 }
 
-IntegrationStats integrateRKF45(const Spacecraft& sc, Method method, const IntegratorSettings& s,
+IntegrationStats integrateRKF45(Evaluator& f, const IntegratorSettings& s,
                                 double duration, Eigen::VectorXd* x, const OutputCallback& output) {
   IntegrationStats stats;
   RKF45Workspace ws;
@@ -104,7 +104,7 @@ IntegrationStats integrateRKF45(const Spacecraft& sc, Method method, const Integ
         throw std::runtime_error("rkf45: step size underflow at t = " + std::to_string(t));
       }
       double hNext = hTry;
-      const bool accepted = rkf45Step(sc, method, s, hTry, x, &hNext, &ws);
+      const bool accepted = rkf45Step(f, s, hTry, x, &hNext, &ws);
       stats.derivativeCalls += 6;
       if (accepted) {
         ++stats.steps;
@@ -125,38 +125,38 @@ IntegrationStats integrateRKF45(const Spacecraft& sc, Method method, const Integ
 }  // namespace
 
 void switchMrpShadowSet(Eigen::VectorXd* x) {
-  const Vec3 sigma = x->segment<3>(6);
-  if (sigma.squaredNorm() > 1.0) x->segment<3>(6) = mrpShadow(sigma);
+  const Vec3 sigma = x->segment<3>(StateLayout::kAttitude);
+  if (sigma.squaredNorm() > 1.0) x->segment<3>(StateLayout::kAttitude) = mrpShadow(sigma);
 }
 
-void rk4Step(const Spacecraft& sc, Method method, double h, Eigen::VectorXd* x, RK4Workspace* ws) {
+void rk4Step(Evaluator& f, double h, Eigen::VectorXd* x, RK4Workspace* ws) {
   resizeAll(x->size(), {&ws->k1, &ws->k2, &ws->k3, &ws->k4, &ws->tmp});
-  sc.derivatives(*x, &ws->k1, method);
+  f.derivatives(*x, &ws->k1);
   ws->tmp = *x + (0.5 * h) * ws->k1;
-  sc.derivatives(ws->tmp, &ws->k2, method);
+  f.derivatives(ws->tmp, &ws->k2);
   ws->tmp = *x + (0.5 * h) * ws->k2;
-  sc.derivatives(ws->tmp, &ws->k3, method);
+  f.derivatives(ws->tmp, &ws->k3);
   ws->tmp = *x + h * ws->k3;
-  sc.derivatives(ws->tmp, &ws->k4, method);
+  f.derivatives(ws->tmp, &ws->k4);
   *x += (h / 6.0) * (ws->k1 + 2.0 * ws->k2 + 2.0 * ws->k3 + ws->k4);
   switchMrpShadowSet(x);
 }
 
-bool rkf45Step(const Spacecraft& sc, Method method, const IntegratorSettings& settings, double h,
+bool rkf45Step(Evaluator& f, const IntegratorSettings& settings, double h,
                Eigen::VectorXd* x, double* hNext, RKF45Workspace* ws) {
   resizeAll(x->size(), {&ws->k1, &ws->k2, &ws->k3, &ws->k4, &ws->k5, &ws->k6, &ws->tmp, &ws->xNew});
   const Eigen::VectorXd& x0 = *x;
-  sc.derivatives(x0, &ws->k1, method);
+  f.derivatives(x0, &ws->k1);
   ws->tmp = x0 + h * (a21 * ws->k1);
-  sc.derivatives(ws->tmp, &ws->k2, method);
+  f.derivatives(ws->tmp, &ws->k2);
   ws->tmp = x0 + h * (a31 * ws->k1 + a32 * ws->k2);
-  sc.derivatives(ws->tmp, &ws->k3, method);
+  f.derivatives(ws->tmp, &ws->k3);
   ws->tmp = x0 + h * (a41 * ws->k1 + a42 * ws->k2 + a43 * ws->k3);
-  sc.derivatives(ws->tmp, &ws->k4, method);
+  f.derivatives(ws->tmp, &ws->k4);
   ws->tmp = x0 + h * (a51 * ws->k1 + a52 * ws->k2 + a53 * ws->k3 + a54 * ws->k4);
-  sc.derivatives(ws->tmp, &ws->k5, method);
+  f.derivatives(ws->tmp, &ws->k5);
   ws->tmp = x0 + h * (a61 * ws->k1 + a62 * ws->k2 + a63 * ws->k3 + a64 * ws->k4 + a65 * ws->k5);
-  sc.derivatives(ws->tmp, &ws->k6, method);
+  f.derivatives(ws->tmp, &ws->k6);
 
   ws->xNew = x0 + h * (b1 * ws->k1 + b3 * ws->k3 + b4 * ws->k4 + b5 * ws->k5 + b6 * ws->k6);
   ws->tmp = h * (e1 * ws->k1 + e3 * ws->k3 + e4 * ws->k4 + e5 * ws->k5 + e6 * ws->k6);
@@ -184,19 +184,26 @@ bool rkf45Step(const Spacecraft& sc, Method method, const IntegratorSettings& se
   return true;
 }
 
-IntegrationStats integrate(const Spacecraft& sc, Method method, const IntegratorSettings& settings,
+IntegrationStats integrate(Evaluator& f, const IntegratorSettings& settings,
                            double duration, int outputEvery, Eigen::VectorXd* x,
                            const OutputCallback& output) {
   validate(settings, duration, outputEvery);
-  if (static_cast<std::size_t>(x->size()) != sc.stateSize()) {
+  if (static_cast<std::size_t>(x->size()) != static_cast<std::size_t>(f.model().layout().size())) {
     throw std::invalid_argument("integrate: state vector has " + std::to_string(x->size()) +
-                                " elements, expected " + std::to_string(sc.stateSize()));
+                                " elements, expected " + std::to_string(static_cast<std::size_t>(f.model().layout().size())));
   }
   if (output && !output(0.0, *x)) return {};
   if (settings.kind == IntegratorSettings::Kind::kRK4) {
-    return integrateRK4(sc, method, settings, duration, outputEvery, x, output);
+    return integrateRK4(f, settings, duration, outputEvery, x, output);
   }
-  return integrateRKF45(sc, method, settings, duration, x, output);
+  return integrateRKF45(f, settings, duration, x, output);
+}
+
+IntegrationStats integrate(const Model& model, Method method, const IntegratorSettings& settings,
+                           double duration, int outputEvery, Eigen::VectorXd* x,
+                           const OutputCallback& output) {
+  Evaluator f(model, method);
+  return integrate(f, settings, duration, outputEvery, x, output);
 }
 
 }  // namespace backsub

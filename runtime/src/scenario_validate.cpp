@@ -1,9 +1,10 @@
 // The value rules of SPEC section 4, applied to a Scenario however it was made. The parameter
-// rules are checked by param_rules.h, the same code Spacecraft uses.
+// rules are checked by param_rules.h, the same code Model::add uses.
 
 #include <memory>
 #include <string>
 
+#include <backsub/diagnostics.h>
 #include <backsub/param_rules.h>
 #include <backsub/scenario.h>
 
@@ -46,13 +47,13 @@ std::string vec(const Vec3& v) {
          "]";
 }
 
-// Point-mass gravity is singular at the central body, where Spacecraft throws (a run failure,
+// Point-mass gravity is singular at the central body, where the derivative path throws (a run failure,
 // exit 1) on the first derivative. Only the initial state can be checked up front; the center of
 // mass comes from the runtime itself, so this is the runtime's own test on the same arithmetic.
 void checkCenterOfMass(const Scenario& s) {
   if (s.mu == 0) return;
-  const std::unique_ptr<Spacecraft> sc = buildSpacecraft(s);
-  const Vec3 r_CN_N = sc->diagnostics(initialState(s, *sc)).r_CN_N;
+  const Model model = buildModel(s);
+  const Vec3 r_CN_N = diagnostics(model, initialState(s, model)).r_CN_N;
   if (!(r_CN_N.norm() > 0)) {
     fail("hub.r_BN_N", "puts the system center of mass at the central body (r_CN_N = " +
                            vec(r_CN_N) + ") while gravity is on (gravity.mu = " +

@@ -12,7 +12,8 @@
 #include <string>
 #include <vector>
 
-#include <backsub/spacecraft.h>
+#include <backsub/backsub.h>
+#include <backsub/full_matrix.h>
 
 #include "cli_runner.h"
 

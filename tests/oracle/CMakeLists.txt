@@ -6,7 +6,8 @@
 #   oracle.kanes_method.<type_name>        test_generic_kanes_method.py: hub + 2 effectors of the type,
 #                                          built from its model file by model_bridge.py
 #   oracle.kanes_method.mixed              the same with one effector of every type
-add_executable(oracle_dump oracle_dump.cpp)
+add_executable(oracle_dump oracle_dump.cpp "${PROJECT_SOURCE_DIR}/apps/method_names.cpp")
+target_include_directories(oracle_dump PRIVATE "${PROJECT_SOURCE_DIR}/apps")
 target_link_libraries(oracle_dump PRIVATE backsub::backsub nlohmann_json::nlohmann_json)
 backsub_strict_warnings(oracle_dump)
 

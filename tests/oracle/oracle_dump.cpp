@@ -1,9 +1,9 @@
-// oracle_dump: reads a system description (JSON) on stdin, builds a backsub::Spacecraft from it and
+// oracle_dump: reads a system description (JSON) on stdin, builds a backsub::Model from it and
 // prints, as one JSON object with 17 significant digits, what the independent SymPy derivations in
 // test_kanes_method.py and test_generic_kanes_method.py compare against:
-//   M, f          Spacecraft::massMatrix (x = [rDDot_BN_B; omegaDot_BN_B; qDDot], no gravity)
-//   acc           Spacecraft::accelerations per method ("backsub", "householder-qr", ...)
-//   diagnostics   Spacecraft::diagnostics
+//   M, f          Model::massMatrix (x = [rDDot_BN_B; omegaDot_BN_B; qDDot], no gravity)
+//   acc           Model::accelerations per method ("backsub", "householder-qr", ...)
+//   diagnostics   Model::diagnostics
 //   state         the packed state vector (for debugging the layout)
 //
 // Input (SPEC parameter names; effector lists and "external" optional), generic over every
@@ -30,7 +30,9 @@
 #include <type_traits>
 #include <vector>
 
-#include <backsub/spacecraft.h>
+#include <backsub/backsub.h>
+#include "method_names.h"
+#include <backsub/full_matrix.h>
 
 namespace {
 
@@ -171,7 +173,7 @@ int run() {
   }
 
   backsub::HubParams hubParams = readParams<backsub::gen::RigidHub>(hubJ, "hub");
-  backsub::Spacecraft sc(hubParams);
+  backsub::Model sc(hubParams);
 
   const json empty = json::array();
   auto listOf = [&](const char* name) -> const json& {
@@ -198,8 +200,8 @@ int run() {
   hs.v_BN_N = vec3(field(hubJ, "v_BN_N", "hub"), "hub.v_BN_N");
   hs.sigma_BN = vec3(field(hubJ, "sigma_BN", "hub"), "hub.sigma_BN");
   hs.omega_BN_B = vec3(field(hubJ, "omega_BN_B", "hub"), "hub.omega_BN_B");
-  Eigen::VectorXd x = sc.packHubState(hs);
-  if (static_cast<std::size_t>(x.size()) != sc.stateSize()) {
+  Eigen::VectorXd x = sc.layout().pack(hs);
+  if (static_cast<std::size_t>(x.size()) != static_cast<std::size_t>(sc.layout().size())) {
     throw std::runtime_error("packHubState size differs from stateSize()");
   }
   // State layout (spacecraft.h): per effector its kNumCoords coordinates, then their rates.
@@ -208,7 +210,7 @@ int run() {
     const json& list = listOf(E::kListName);
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string path = std::string(E::kListName) + "[" + std::to_string(i) + "]";
-      const auto off = static_cast<Eigen::Index>(sc.stateOffset(tag, i));
+      const auto off = static_cast<Eigen::Index>(sc.layout().coordinates(tag, i));
       for (int c = 0; c < E::kNumCoords; ++c) {
         const std::string coord = E::kCoordNames[static_cast<std::size_t>(c)];
         const std::string rate = coord + "_dot";
@@ -220,23 +222,20 @@ int run() {
 
   Eigen::MatrixXd M;
   Eigen::VectorXd f;
-  sc.massMatrix(x, &M, &f);
+  massMatrix(sc, x, &M, &f);
 
   std::ostringstream os;
   os << "{\n  \"state\": " << vecJson(x) << ",\n  \"M\": " << matJson(M) << ",\n  \"f\": "
      << vecJson(f) << ",\n  \"acc\": {";
-  const backsub::Method methods[] = {backsub::Method::kBackSubstitution,
-                                     backsub::Method::kHouseholderQR,
-                                     backsub::Method::kColPivHouseholderQR,
-                                     backsub::Method::kPartialPivLU, backsub::Method::kLDLT};
+  std::size_t numMethods = 0;
+  const backsub::Method* methods = backsub::cli::allMethods(&numMethods);
   bool first = true;
-  for (const backsub::Method m : methods) {
-    Eigen::VectorXd acc;
-    sc.accelerations(x, &acc, m);
-    os << (first ? "\n" : ",\n") << "    \"" << backsub::methodName(m) << "\": " << vecJson(acc);
+  for (std::size_t k = 0; k < numMethods; ++k) {
+    const Eigen::VectorXd acc = backsub::Evaluator(sc, methods[k]).accelerations(x);
+    os << (first ? "\n" : ",\n") << "    \"" << backsub::cli::methodName(methods[k]) << "\": " << vecJson(acc);
     first = false;
   }
-  const backsub::Diagnostics d = sc.diagnostics(x);
+  const backsub::Diagnostics d = diagnostics(sc, x);
   os << "\n  },\n  \"diagnostics\": {\n"
      << "    \"totalEnergy\": " << fmt(d.totalEnergy) << ",\n"
      << "    \"angularMomentum_N\": " << vecJson(d.angularMomentum_N) << ",\n"

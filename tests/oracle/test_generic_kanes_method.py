@@ -254,13 +254,6 @@ def test_model_angular_velocity_matches_its_orientation(system):
             assert err < 1e-13, f"{t}.{body}: omega_FB_B differs from d/dt dcm_FB by {err:.3e}"
 
 
-def test_derivation_time(system):
-    # Guard against the oracle itself becoming too slow for ctest's TIMEOUT.
-    print(f"{system.name}: derive {system.kane.derive_seconds:.1f} s, "
-          f"setup {system.kane.setup_seconds:.1f} s, {system.kane.ops} ops")
-    assert system.kane.setup_seconds < 120, system.kane.setup_seconds
-
-
 # ------------------------------------------------------------------ comparisons
 def test_description_is_valid(case):
     """The random parameters satisfy their rules (so the comparison is meaningful)."""

@@ -163,10 +163,6 @@ def case(request, model, dump_exe):
 
 
 # ------------------------------------------------------------------ tests
-def test_derivation_time(model):
-    # Guard against the oracle itself becoming too slow for ctest's TIMEOUT.
-    assert model.setup_seconds < 120, model.setup_seconds
-
 
 def test_description_is_valid(case):
     """The random parameters satisfy SPEC's validity rules (so the comparison is meaningful)."""

@@ -20,7 +20,13 @@ backsub_runtime_test(runtime_tests
   test_conservation.cpp
   test_equivalence.cpp
   test_integrators.cpp
-  test_mrp.cpp)
+  test_mrp.cpp
+  test_scalar_types.cpp
+  # Failure messages name methods as the command line does.
+  ${PROJECT_SOURCE_DIR}/apps/method_names.cpp)
+target_include_directories(runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+find_package(Threads REQUIRED)
+target_link_libraries(runtime_tests PRIVATE Threads::Threads)
 
 # Its own executable: it replaces the global allocation functions.
 backsub_runtime_test(runtime_no_allocation_test test_no_allocation.cpp)

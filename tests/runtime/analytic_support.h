@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-#include <backsub/integrators.h>
+#include <backsub/backsub.h>
 
 #include <cmath>
 #include <iostream>
@@ -61,7 +61,7 @@ inline double measuredFrequency(const std::vector<double>& t, const std::vector<
 
 // RK4 at dt = 1e-3, every step recorded.
 template <class Record>
-void run(const Spacecraft& sc, Eigen::VectorXd x, double duration, Record record) {
+void run(const Model& sc, Eigen::VectorXd x, double duration, Record record) {
   IntegratorSettings settings;
   settings.dt = 1e-3;
   integrate(sc, Method::kBackSubstitution, settings, duration, 1, &x,
@@ -109,18 +109,18 @@ struct PowerCheck {
   Vec3 pDot, hDot, P, H;
 };
 
-inline PowerCheck powerAlongFlow(const Spacecraft& sc, const Eigen::VectorXd& x, double expected) {
+inline PowerCheck powerAlongFlow(const Model& sc, const Eigen::VectorXd& x, double expected) {
   Eigen::VectorXd xDot;
-  sc.derivatives(x, &xDot);
+  Evaluator(sc).derivatives(x, &xDot);
   const double h = 1e-4;
   PowerCheck c;
   c.expected = expected;
-  c.eDot = rateAlongFlow(x, xDot, h, [&](const Eigen::VectorXd& y) { return sc.diagnostics(y).totalEnergy; });
+  c.eDot = rateAlongFlow(x, xDot, h, [&](const Eigen::VectorXd& y) { return diagnostics(sc, y).totalEnergy; });
   c.pDot = rateAlongFlow(x, xDot, h,
-                         [&](const Eigen::VectorXd& y) -> Vec3 { return sc.diagnostics(y).linearMomentum_N; });
+                         [&](const Eigen::VectorXd& y) -> Vec3 { return diagnostics(sc, y).linearMomentum_N; });
   c.hDot = rateAlongFlow(x, xDot, h,
-                         [&](const Eigen::VectorXd& y) -> Vec3 { return sc.diagnostics(y).angularMomentum_N; });
-  const Diagnostics d = sc.diagnostics(x);
+                         [&](const Eigen::VectorXd& y) -> Vec3 { return diagnostics(sc, y).angularMomentum_N; });
+  const Diagnostics d = diagnostics(sc, x);
   c.energy = d.totalEnergy;
   c.P = d.linearMomentum_N;
   c.H = d.angularMomentum_N;
@@ -136,13 +136,13 @@ inline void expectPower(const PowerCheck& c, const char* what) {
   EXPECT_LT(c.hDot.norm(), 1e-8 * c.H.norm()) << what;
 }
 
-inline Eigen::VectorXd movingState(const Spacecraft& sc) {
+inline Eigen::VectorXd movingState(const Model& sc) {
   HubState s;
   s.r_BN_N = Vec3(1, -2, 0.5);
   s.v_BN_N = Vec3(0.3, -0.1, 0.2);
   s.sigma_BN = Vec3(0.2, 0.1, -0.3);
   s.omega_BN_B = Vec3(0.05, -0.08, 0.1);
-  return sc.packHubState(s);
+  return sc.layout().pack(s);
 }
 
 inline Slider::Params offsetSlider() {

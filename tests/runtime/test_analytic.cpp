@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analytic_support.h"
+#include "method_names.h"
 #include "random_system.h"
 
 namespace backsub {
@@ -29,14 +30,14 @@ HubParams axisymmetricHub() {
 // Euler's equations for I = diag(I1, I1, I3): omega3 is constant and (omega1 + i omega2) turns
 // at lambda = (I3 - I1) / I1 omega3.
 TEST(TorqueFreeHub, AxisymmetricPrecessionMatchesClosedForm) {
-  const Spacecraft sc(axisymmetricHub());
+  const Model sc(axisymmetricHub());
   HubState s;
   s.r_BN_N = Vec3(1, 2, 3);
   s.v_BN_N = Vec3(0.1, -0.2, 0.05);
   s.sigma_BN = Vec3(0.1, 0.2, -0.3);
   s.omega_BN_B = Vec3(0.3, -0.1, 0.5);
-  Eigen::VectorXd x = sc.packHubState(s);
-  const Diagnostics d0 = sc.diagnostics(x);
+  Eigen::VectorXd x = sc.layout().pack(s);
+  const Diagnostics d0 = diagnostics(sc, x);
   const double lambda = (900.0 - 600.0) / 600.0 * s.omega_BN_B(2);
   double worstRate = 0, worstMomentum = 0, worstCenter = 0;
   IntegratorSettings settings;
@@ -47,7 +48,7 @@ TEST(TorqueFreeHub, AxisymmetricPrecessionMatchesClosedForm) {
               const Vec3 expected(s.omega_BN_B(0) * c - s.omega_BN_B(1) * sn,
                                   s.omega_BN_B(0) * sn + s.omega_BN_B(1) * c, s.omega_BN_B(2));
               worstRate = std::max(worstRate, (y.segment<3>(9) - expected).norm() / expected.norm());
-              const Diagnostics d = sc.diagnostics(y);
+              const Diagnostics d = diagnostics(sc, y);
               worstMomentum = std::max(worstMomentum, (d.angularMomentum_N - d0.angularMomentum_N).norm() /
                                                           d0.angularMomentum_N.norm());
               // The center of mass coasts.
@@ -64,11 +65,11 @@ TEST(TorqueFreeHub, AxisymmetricPrecessionMatchesClosedForm) {
 TEST(TorqueFreeHub, PrincipalAxisSpinKeepsItsRate) {
   HubParams hub = axisymmetricHub();
   hub.I_Bc_B = Vec3(900, 800, 600).asDiagonal();
-  const Spacecraft sc(hub);
+  const Model sc(hub);
   HubState s;
   s.sigma_BN = Vec3(0.3, -0.1, 0.2);
   s.omega_BN_B = Vec3(0, 0.7, 0);  // the intermediate axis: unstable, so errors would grow
-  Eigen::VectorXd x = sc.packHubState(s);
+  Eigen::VectorXd x = sc.layout().pack(s);
   IntegratorSettings settings;
   integrate(sc, Method::kBackSubstitution, settings, 10.0, 1000, &x, nullptr);
   EXPECT_LT((x.segment<3>(9) - s.omega_BN_B).norm(), 1e-12);
@@ -86,7 +87,7 @@ HubParams veryHeavyHub() {
 }
 
 TEST(HeavyHub, SloshParticleOscillatesAtSqrtKOverM) {
-  Spacecraft sc(veryHeavyHub());
+  Model sc(veryHeavyHub());
   Slosh::Params p;
   p.mass = 10;
   p.k = 100;
@@ -94,8 +95,8 @@ TEST(HeavyHub, SloshParticleOscillatesAtSqrtKOverM) {
   p.r_PB_B = Vec3(0.5, 0.2, -0.3);
   p.p_hat_B = Vec3(1, 2, 2) / 3.0;
   sc.add<gen::LinearSpringMassDamper>(p);
-  Eigen::VectorXd x = sc.packHubState(HubState{});
-  const auto offset = static_cast<Eigen::Index>(sc.stateOffset<gen::LinearSpringMassDamper>(0));
+  Eigen::VectorXd x = sc.layout().pack(HubState{});
+  const auto offset = static_cast<Eigen::Index>(sc.layout().coordinates<gen::LinearSpringMassDamper>(0));
   x(offset) = 0.1;
   std::vector<double> t, rho;
   run(sc, x, 20.0, [&](double time, const Eigen::VectorXd& y) {
@@ -109,7 +110,7 @@ TEST(HeavyHub, SloshParticleOscillatesAtSqrtKOverM) {
 }
 
 TEST(HeavyHub, PanelOscillatesAtSqrtKOverHingeInertia) {
-  Spacecraft sc(veryHeavyHub());
+  Model sc(veryHeavyHub());
   Panel::Params p;
   p.mass = 50;
   // Products of inertia on purpose: only the hinge-axis moment I_Sc_S(1, 1) may matter.
@@ -120,8 +121,8 @@ TEST(HeavyHub, PanelOscillatesAtSqrtKOverHingeInertia) {
   p.r_HB_B = Vec3(0.5, -0.3, 1.0);
   p.dcm_HB = Eigen::AngleAxisd(0.7, Vec3(1, -1, 2).normalized()).toRotationMatrix();
   sc.add<gen::HingedRigidBody>(p);
-  Eigen::VectorXd x = sc.packHubState(HubState{});
-  const auto offset = static_cast<Eigen::Index>(sc.stateOffset<gen::HingedRigidBody>(0));
+  Eigen::VectorXd x = sc.layout().pack(HubState{});
+  const auto offset = static_cast<Eigen::Index>(sc.layout().coordinates<gen::HingedRigidBody>(0));
   x(offset) = 0.05;
   std::vector<double> t, theta;
   run(sc, x, 40.0, [&](double time, const Eigen::VectorXd& y) {
@@ -138,7 +139,7 @@ TEST(HeavyHub, PanelOscillatesAtSqrtKOverHingeInertia) {
 // and only shifts the hub's translational acceleration.
 TEST(Gravity, ActsUniformlyAtTheSystemCenterOfMass) {
   HubParams hub = axisymmetricHub();
-  Spacecraft sc(hub);
+  Model sc(hub);
   Slosh::Params slosh;
   slosh.mass = 40;
   slosh.k = 20;
@@ -161,9 +162,9 @@ TEST(Gravity, ActsUniformlyAtTheSystemCenterOfMass) {
   s.v_BN_N = Vec3(100, 7000, 30);
   s.sigma_BN = Vec3(0.2, -0.4, 0.1);
   s.omega_BN_B = Vec3(0.05, 0.1, -0.2);
-  Eigen::VectorXd x = sc.packHubState(s);
-  const auto panelAt = static_cast<Eigen::Index>(sc.stateOffset<gen::HingedRigidBody>(0));
-  const auto sloshAt = static_cast<Eigen::Index>(sc.stateOffset<gen::LinearSpringMassDamper>(0));
+  Eigen::VectorXd x = sc.layout().pack(s);
+  const auto panelAt = static_cast<Eigen::Index>(sc.layout().coordinates<gen::HingedRigidBody>(0));
+  const auto sloshAt = static_cast<Eigen::Index>(sc.layout().coordinates<gen::LinearSpringMassDamper>(0));
   const double theta = 0.3, rho = -0.2;
   x(panelAt) = theta;
   x(panelAt + 1) = 0.1;
@@ -183,18 +184,18 @@ TEST(Gravity, ActsUniformlyAtTheSystemCenterOfMass) {
   const double mu = 3.986004415e14;
   const Vec3 g_N = -mu / std::pow(r_CN_N.norm(), 3) * r_CN_N;
 
-  EXPECT_LT((sc.diagnostics(x).r_CN_N - r_CN_N).norm(), 1e-6);
-  EXPECT_DOUBLE_EQ(sc.diagnostics(x).mass, mass);
+  EXPECT_LT((diagnostics(sc, x).r_CN_N - r_CN_N).norm(), 1e-6);
+  EXPECT_DOUBLE_EQ(diagnostics(sc, x).mass, mass);
 
   Eigen::VectorXd without, with;
-  sc.accelerations(x, &without, Method::kBackSubstitution);
+  without = Evaluator(sc, Method::kBackSubstitution).accelerations(x);
   sc.setGravity(mu);
   for (const Method method : {Method::kBackSubstitution, Method::kHouseholderQR}) {
-    sc.accelerations(x, &with, method);
-    EXPECT_LT((with.head<3>() - without.head<3>() - g_N).norm(), 1e-12 * g_N.norm()) << methodName(method);
+    with = Evaluator(sc, method).accelerations(x);
+    EXPECT_LT((with.head<3>() - without.head<3>() - g_N).norm(), 1e-12 * g_N.norm()) << cli::methodName(method);
     EXPECT_LT((with.tail(with.size() - 3) - without.tail(without.size() - 3)).norm(),
               1e-12 * without.norm())
-        << methodName(method);
+        << cli::methodName(method);
   }
 }
 

@@ -41,10 +41,10 @@ Eigen::Matrix2d chainMassMatrix(const Dual::Params& p) {
 }
 
 TEST(DualHingedHeavyHub, NormalModesMatchTheLinearizedChain) {
-  Spacecraft sc(veryHeavyHub());
+  Model sc(veryHeavyHub());
   const Dual::Params p = chain();
   sc.add<gen::DualHingedRigidBody>(p);
-  const auto at = offsetOf(sc.stateOffset<gen::DualHingedRigidBody>(0));
+  const auto at = offsetOf(sc.layout().coordinates<gen::DualHingedRigidBody>(0));
   const Eigen::Matrix2d M = chainMassMatrix(p);
   const Eigen::Matrix2d K = Eigen::Vector2d(p.k1, p.k2).asDiagonal();
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> modes(K, M);
@@ -54,7 +54,7 @@ TEST(DualHingedHeavyHub, NormalModesMatchTheLinearizedChain) {
     const Eigen::Vector2d v = modes.eigenvectors().col(mode);  // M-normalized
     // Amplitude 1e-4 rad: the nonlinear frequency shift is O(1e-8).
     const Eigen::Vector2d q0 = 1e-4 * v / v.cwiseAbs().maxCoeff();
-    Eigen::VectorXd x = sc.packHubState(HubState{});
+    Eigen::VectorXd x = sc.layout().pack(HubState{});
     x.segment<2>(at) = q0;
     std::vector<double> t, eta, other;
     run(sc, x, 8 * 2 * M_PI / expected, [&](double time, const Eigen::VectorXd& y) {
@@ -100,11 +100,11 @@ Panel::Params firstPanelOf(const Dual::Params& d) {
 }
 
 TEST(DualHingedHeavyHub, NegligibleSecondPanelLeavesASingleHingedPanel) {
-  Spacecraft sc(veryHeavyHub());
+  Model sc(veryHeavyHub());
   const Dual::Params p = chainWithNegligibleSecondPanel();
   sc.add<gen::DualHingedRigidBody>(p);
-  const auto at = offsetOf(sc.stateOffset<gen::DualHingedRigidBody>(0));
-  Eigen::VectorXd x = sc.packHubState(HubState{});
+  const auto at = offsetOf(sc.layout().coordinates<gen::DualHingedRigidBody>(0));
+  Eigen::VectorXd x = sc.layout().pack(HubState{});
   x(at) = 0.05;
   std::vector<double> t, theta1;
   run(sc, x, 30.0, [&](double time, const Eigen::VectorXd& y) {
@@ -128,23 +128,23 @@ TEST(DualHinged, NegligibleSecondPanelMatchesAHingedRigidBodyOnAFreeHub) {
   s.sigma_BN = Vec3(0.3, -0.2, 0.1);
   s.omega_BN_B = Vec3(0.2, -0.3, 0.4);
   const double theta1 = 0.6, theta1Dot = -0.4;
-  Spacecraft dual(finiteHub());
+  Model dual(finiteHub());
   dual.add<gen::DualHingedRigidBody>(p);
-  Eigen::VectorXd x = dual.packHubState(s), accDual;
-  const auto at = offsetOf(dual.stateOffset<gen::DualHingedRigidBody>(0));
+  Eigen::VectorXd x = dual.layout().pack(s), accDual;
+  const auto at = offsetOf(dual.layout().coordinates<gen::DualHingedRigidBody>(0));
   x(at) = theta1;
   x(at + 1) = -0.8;  // theta2
   x(at + 2) = theta1Dot;
   x(at + 3) = 0.5;   // theta2Dot
-  dual.accelerations(x, &accDual, Method::kBackSubstitution);
+  accDual = Evaluator(dual, Method::kBackSubstitution).accelerations(x);
 
-  Spacecraft single(finiteHub());
+  Model single(finiteHub());
   single.add<gen::HingedRigidBody>(firstPanelOf(p));
-  Eigen::VectorXd y = single.packHubState(s), accSingle;
-  const auto ps = offsetOf(single.stateOffset<gen::HingedRigidBody>(0));
+  Eigen::VectorXd y = single.layout().pack(s), accSingle;
+  const auto ps = offsetOf(single.layout().coordinates<gen::HingedRigidBody>(0));
   y(ps) = theta1;
   y(ps + 1) = theta1Dot;
-  single.accelerations(y, &accSingle, Method::kBackSubstitution);
+  accSingle = Evaluator(single, Method::kBackSubstitution).accelerations(y);
 
   const double difference = (accDual.head<7>() - accSingle.head<7>()).norm() / accSingle.head<7>().norm();
   std::cout << "dual hinged, negligible panel 2, free hub: relative difference from a hinged panel "

@@ -47,7 +47,7 @@ Mat3 rotationAbout3Derivative(double t) {
 
 // ---------------------------------------------------------------------------------------------
 // Kinematics: mass, centre of mass, momenta and energy of each type, at large angles and rates,
-// computed here from docs/effector-types.md and compared with Spacecraft::diagnostics (which the
+// computed here from docs/effector-types.md and compared with Model::diagnostics (which the
 // generator builds from the model's bodies). Catches a wrong rotation sign, axis, or chain point.
 
 // One rigid body: centre of mass r (relative to B) and its B-frame derivative, inertia about the
@@ -85,8 +85,8 @@ HubState kinematicsHubState() {
   return s;
 }
 
-void expectDiagnostics(const Spacecraft& sc, const Eigen::VectorXd& x, const HandSums& hand, const char* what) {
-  const Diagnostics d = sc.diagnostics(x);
+void expectDiagnostics(const Model& sc, const Eigen::VectorXd& x, const HandSums& hand, const char* what) {
+  const Diagnostics d = diagnostics(sc, x);
   const Vec3 r_CN_N = hand.firstMoment_N / hand.mass;
   const double eC = (d.r_CN_N - r_CN_N).norm() / r_CN_N.norm();
   const double eP = (d.linearMomentum_N - hand.P_N).norm() / hand.P_N.norm();
@@ -108,12 +108,12 @@ TEST(Kinematics, SpinningBodyTurnsPositivelyAboutM3) {
   const HubParams hub = finiteHub();
   Spinner::Params p = unbalancedSpinner();
   p.k = 7;
-  Spacecraft sc(hub);
+  Model sc(hub);
   sc.add<gen::SpinningBody>(p);
   const HubState s = kinematicsHubState();
   const double theta = 2.2, thetaDot = 1.7;
-  Eigen::VectorXd x = sc.packHubState(s);
-  const auto at = offsetOf(sc.stateOffset<gen::SpinningBody>(0));
+  Eigen::VectorXd x = sc.layout().pack(s);
+  const auto at = offsetOf(sc.layout().coordinates<gen::SpinningBody>(0));
   x(at) = theta;
   x(at + 1) = thetaDot;
 
@@ -133,12 +133,12 @@ TEST(Kinematics, TranslatingBodySlidesWithoutTurning) {
   const HubParams hub = finiteHub();
   Slider::Params p = offsetSlider();
   p.k = 25;
-  Spacecraft sc(hub);
+  Model sc(hub);
   sc.add<gen::TranslatingBody>(p);
   const HubState s = kinematicsHubState();
   const double rho = -0.7, rhoDot = 0.9;
-  Eigen::VectorXd x = sc.packHubState(s);
-  const auto at = offsetOf(sc.stateOffset<gen::TranslatingBody>(0));
+  Eigen::VectorXd x = sc.layout().pack(s);
+  const auto at = offsetOf(sc.layout().coordinates<gen::TranslatingBody>(0));
   x(at) = rho;
   x(at + 1) = rhoDot;
   HandSums hand;
@@ -151,12 +151,12 @@ TEST(Kinematics, TranslatingBodySlidesWithoutTurning) {
 TEST(Kinematics, DualHingedChainGeometry) {
   const HubParams hub = finiteHub();
   Dual::Params p = chain();
-  Spacecraft sc(hub);
+  Model sc(hub);
   sc.add<gen::DualHingedRigidBody>(p);
   const HubState s = kinematicsHubState();
   const double t1 = 0.9, t2 = -1.4, t1Dot = 0.6, t2Dot = -1.1;
-  Eigen::VectorXd x = sc.packHubState(s);
-  const auto at = offsetOf(sc.stateOffset<gen::DualHingedRigidBody>(0));
+  Eigen::VectorXd x = sc.layout().pack(s);
+  const auto at = offsetOf(sc.layout().coordinates<gen::DualHingedRigidBody>(0));
   x.segment<4>(at) << t1, t2, t1Dot, t2Dot;
 
   // S1 = H1 rotated by theta1 about h2, S2 = S1 rotated by theta2 about the same axis.

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "analytic_support.h"
+#include "method_names.h"
 
 namespace backsub {
 namespace {
@@ -39,7 +40,7 @@ double spinAxisInertia(const Spinner::Params& p) {
 // spinning_body on a very heavy hub.
 
 TEST(SpinningBodyHeavyHub, MotorTorqueAcceleratesThetaByTauOverAxisInertia) {
-  Spacecraft sc(veryHeavyHub());
+  Model sc(veryHeavyHub());
   Spinner::Params p = unbalancedSpinner();
   p.motor_torque = 0.7;
   sc.add<gen::SpinningBody>(p);
@@ -47,19 +48,19 @@ TEST(SpinningBodyHeavyHub, MotorTorqueAcceleratesThetaByTauOverAxisInertia) {
   const double expected = p.motor_torque / I_axis;
   const double reach = p.r_MB_B.norm() + p.r_ScM_S.norm();
   const double bound = heavyHubBound(p.mass, I_axis + p.mass * reach * reach);
-  const auto at = offsetOf(sc.stateOffset<gen::SpinningBody>(0));
+  const auto at = offsetOf(sc.layout().coordinates<gen::SpinningBody>(0));
 
   // From the derivatives, at several angles (the axis moment does not depend on theta).
   double worst = 0;
   for (const double theta : {0.0, 0.8, -2.5}) {
-    Eigen::VectorXd x = sc.packHubState(HubState{}), acc;
+    Eigen::VectorXd x = sc.layout().pack(HubState{}), acc;
     x(at) = theta;
-    sc.accelerations(x, &acc, Method::kBackSubstitution);
+    acc = Evaluator(sc, Method::kBackSubstitution).accelerations(x);
     worst = std::max(worst, std::abs(acc(6) / expected - 1));
   }
   // From a simulated history: theta(t) = 1/2 (tau / I_axis) t^2 (RK4 is exact on a quadratic, so
   // only the hub's reaction shows).
-  Eigen::VectorXd x = sc.packHubState(HubState{});
+  Eigen::VectorXd x = sc.layout().pack(HubState{});
   double worstHistory = 0;
   const double duration = 5.0;
   const double scale = 0.5 * expected * duration * duration;
@@ -73,12 +74,12 @@ TEST(SpinningBodyHeavyHub, MotorTorqueAcceleratesThetaByTauOverAxisInertia) {
 }
 
 TEST(SpinningBodyHeavyHub, SpringOscillatesAtSqrtKOverAxisInertia) {
-  Spacecraft sc(veryHeavyHub());
+  Model sc(veryHeavyHub());
   Spinner::Params p = unbalancedSpinner();
   p.k = 20;
   sc.add<gen::SpinningBody>(p);
-  const auto at = offsetOf(sc.stateOffset<gen::SpinningBody>(0));
-  Eigen::VectorXd x = sc.packHubState(HubState{});
+  const auto at = offsetOf(sc.layout().coordinates<gen::SpinningBody>(0));
+  Eigen::VectorXd x = sc.layout().pack(HubState{});
   x(at) = 0.1;
   std::vector<double> t, theta;
   run(sc, x, 20.0, [&](double time, const Eigen::VectorXd& y) {
@@ -177,18 +178,18 @@ WheelCase generalWheel() {
   return w;
 }
 
-Spacecraft wheelSpacecraft(const WheelCase& w, Eigen::VectorXd* x) {
-  Spacecraft sc(w.hub);
+Model wheelSpacecraft(const WheelCase& w, Eigen::VectorXd* x) {
+  Model sc(w.hub);
   sc.add<gen::SpinningBody>(w.wheel);
-  *x = sc.packHubState(w.state);
-  (*x)(offsetOf(sc.stateOffset<gen::SpinningBody>(0))) = w.theta;
+  *x = sc.layout().pack(w.state);
+  (*x)(offsetOf(sc.layout().coordinates<gen::SpinningBody>(0))) = w.theta;
   return sc;
 }
 
 TEST(ReactionWheel, PrincipalAxisHubSpinsUpOppositeWithScalarClosedForm) {
   const WheelCase w = principalWheel();
   Eigen::VectorXd x;
-  const Spacecraft sc = wheelSpacecraft(w, &x);
+  const Model sc = wheelSpacecraft(w, &x);
   const Vec3 d = w.wheel.r_MB_B - w.hub.r_BcB_B;  // in the b1-b2 plane
   const double mu = w.hub.mass * w.wheel.mass / (w.hub.mass + w.wheel.mass);
   const double hubAxisInertia = w.hub.I_Bc_B(2, 2) + mu * (d(0) * d(0) + d(1) * d(1));
@@ -203,13 +204,13 @@ TEST(ReactionWheel, PrincipalAxisHubSpinsUpOppositeWithScalarClosedForm) {
 
   for (const Method method : kAllMethods) {
     Eigen::VectorXd acc;
-    sc.accelerations(x, &acc, method);
+    acc = Evaluator(sc, method).accelerations(x);
     const Vec3 rDDot = acc.head<3>(), wDot = acc.segment<3>(3);
     // Round-off: the solves lose ~1e-13 of the largest term; the closed form is exact.
-    EXPECT_LT((wDot - omegaDot).norm(), 1e-12 * omegaDot.norm()) << methodName(method) << wDot.transpose();
-    EXPECT_NEAR(acc(6), thetaDDot, 1e-12 * thetaDDot) << methodName(method);
+    EXPECT_LT((wDot - omegaDot).norm(), 1e-12 * omegaDot.norm()) << cli::methodName(method) << wDot.transpose();
+    EXPECT_NEAR(acc(6), thetaDDot, 1e-12 * thetaDDot) << cli::methodName(method);
     EXPECT_LT((rDDot - general.rDDot_N).norm(), 1e-12 * general.rDDot_N.norm() + 1e-15)
-        << methodName(method);
+        << cli::methodName(method);
     if (method == Method::kBackSubstitution) {
       std::cout << "reaction wheel (principal): omegaDot3 " << wDot(2) << " vs " << omegaDot(2)
                 << ", relative error " << (wDot - omegaDot).norm() / omegaDot.norm()
@@ -221,19 +222,19 @@ TEST(ReactionWheel, PrincipalAxisHubSpinsUpOppositeWithScalarClosedForm) {
 TEST(ReactionWheel, GeneralMountMatchesTheMatrixClosedForm) {
   const WheelCase w = generalWheel();
   Eigen::VectorXd x;
-  const Spacecraft sc = wheelSpacecraft(w, &x);
+  const Model sc = wheelSpacecraft(w, &x);
   const WheelClosedForm f = wheelClosedForm(w);
   const Vec3 a = w.wheel.dcm_MB.row(2).transpose();
   EXPECT_LT(a.dot(f.omegaDot_B) * w.wheel.motor_torque, 0.0) << "the hub turns against the motor";
   for (const Method method : kAllMethods) {
     Eigen::VectorXd acc;
-    sc.accelerations(x, &acc, method);
+    acc = Evaluator(sc, method).accelerations(x);
     const double eW = (acc.segment<3>(3) - f.omegaDot_B).norm() / f.omegaDot_B.norm();
     const double eT = std::abs(acc(6) / f.thetaDDot - 1);
     const double eR = (acc.head<3>() - f.rDDot_N).norm() / f.rDDot_N.norm();
-    EXPECT_LT(eW, 1e-12) << methodName(method);
-    EXPECT_LT(eT, 1e-12) << methodName(method);
-    EXPECT_LT(eR, 1e-12) << methodName(method);
+    EXPECT_LT(eW, 1e-12) << cli::methodName(method);
+    EXPECT_LT(eT, 1e-12) << cli::methodName(method);
+    EXPECT_LT(eR, 1e-12) << cli::methodName(method);
     if (method == Method::kBackSubstitution) {
       std::cout << "reaction wheel (general): relative errors omegaDot " << eW << ", thetaDDot " << eT
                 << ", rDDot " << eR << "\n";
@@ -249,10 +250,10 @@ TEST(ReactionWheel, SpinUpFromRestKeepsZeroAngularMomentum) {
   w.state = HubState{};
   w.state.sigma_BN = Vec3(0.1, -0.2, 0.3);
   Eigen::VectorXd x;
-  const Spacecraft sc = wheelSpacecraft(w, &x);
-  const auto at = offsetOf(sc.stateOffset<gen::SpinningBody>(0));
+  const Model sc = wheelSpacecraft(w, &x);
+  const auto at = offsetOf(sc.layout().coordinates<gen::SpinningBody>(0));
   const WheelClosedForm f = wheelClosedForm(w);
-  const Diagnostics d0 = sc.diagnostics(x);
+  const Diagnostics d0 = diagnostics(sc, x);
   const double Is = w.wheel.I_Sc_S(2, 2);
   double worstRate = 0, worstMomentum = 0, worstCenter = 0;
   IntegratorSettings settings;
@@ -262,7 +263,7 @@ TEST(ReactionWheel, SpinUpFromRestKeepsZeroAngularMomentum) {
     const Vec3 omega = y.segment<3>(9);
     worstRate = std::max({worstRate, (omega - f.omegaDot_B * t).norm() / (f.omegaDot_B.norm() * t),
                           std::abs(y(at + 1) / (f.thetaDDot * t) - 1)});
-    const Diagnostics d = sc.diagnostics(y);
+    const Diagnostics d = diagnostics(sc, y);
     // Relative to the wheel's own angular momentum Is (thetaDot + omega3), |tau| t.
     const double scale = std::abs(w.wheel.motor_torque) * t;
     worstMomentum = std::max({worstMomentum, d.angularMomentum_N.norm() / scale,
@@ -285,13 +286,13 @@ TEST(ReactionWheel, GeneralMountSpinUpKeepsZeroAngularMomentum) {
   WheelCase w = generalWheel();
   w.state.v_BN_N = Vec3::Zero();
   Eigen::VectorXd x;
-  const Spacecraft sc = wheelSpacecraft(w, &x);
+  const Model sc = wheelSpacecraft(w, &x);
   double worst = 0;
   IntegratorSettings settings;
   settings.dt = 0.01;
   integrate(sc, Method::kBackSubstitution, settings, 30.0, 10, &x, [&](double t, const Eigen::VectorXd& y) {
     if (t == 0) return true;
-    const Diagnostics d = sc.diagnostics(y);
+    const Diagnostics d = diagnostics(sc, y);
     worst = std::max(worst, d.rotationalAngularMomentum_N.norm() / (std::abs(w.wheel.motor_torque) * t));
     return true;
   });
@@ -304,10 +305,10 @@ TEST(MotorPower, SpinningBodyEnergyRateIsTauTimesRelativeRate) {
   Spinner::Params p = unbalancedSpinner();
   p.motor_torque = 0.8;
   {
-    Spacecraft sc(finiteHub());
+    Model sc(finiteHub());
     sc.add<gen::SpinningBody>(p);
     Eigen::VectorXd x = movingState(sc);
-    const auto at = offsetOf(sc.stateOffset<gen::SpinningBody>(0));
+    const auto at = offsetOf(sc.layout().coordinates<gen::SpinningBody>(0));
     x(at) = 0.4;
     x(at + 1) = 1.5;
     const PowerCheck c = powerAlongFlow(sc, x, p.motor_torque * x(at + 1));
@@ -318,10 +319,10 @@ TEST(MotorPower, SpinningBodyEnergyRateIsTauTimesRelativeRate) {
   {
     p.k = 3;
     p.c = 0.4;
-    Spacecraft sc(finiteHub());
+    Model sc(finiteHub());
     sc.add<gen::SpinningBody>(p);
     Eigen::VectorXd x = movingState(sc);
-    const auto at = offsetOf(sc.stateOffset<gen::SpinningBody>(0));
+    const auto at = offsetOf(sc.layout().coordinates<gen::SpinningBody>(0));
     x(at) = -0.7;
     x(at + 1) = -1.2;
     const double rate = x(at + 1);

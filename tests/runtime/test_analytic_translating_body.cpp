@@ -29,10 +29,10 @@ TEST(MotorPower, TranslatingBodyEnergyRateIsForceTimesRelativeRate) {
       p.k = 40;
       p.c = 3;
     }
-    Spacecraft sc(finiteHub());
+    Model sc(finiteHub());
     sc.add<gen::TranslatingBody>(p);
     Eigen::VectorXd x = movingState(sc);
-    const auto at = offsetOf(sc.stateOffset<gen::TranslatingBody>(0));
+    const auto at = offsetOf(sc.layout().coordinates<gen::TranslatingBody>(0));
     x(at) = 0.2;
     x(at + 1) = -0.6;
     const double rate = x(at + 1);
@@ -45,25 +45,25 @@ TEST(MotorPower, TranslatingBodyEnergyRateIsForceTimesRelativeRate) {
 // translating_body.
 
 TEST(TranslatingBodyHeavyHub, MotorForceAcceleratesRhoByForceOverMass) {
-  Spacecraft sc(veryHeavyHub());
+  Model sc(veryHeavyHub());
   Slider::Params p = offsetSlider();
   p.motor_force = 3;
   sc.add<gen::TranslatingBody>(p);
-  const auto at = offsetOf(sc.stateOffset<gen::TranslatingBody>(0));
+  const auto at = offsetOf(sc.layout().coordinates<gen::TranslatingBody>(0));
   const double expected = p.motor_force / p.mass;
   const double reach = p.r_PB_B.norm() + 1.5;  // farthest the body gets from B below
   const double bound = heavyHubBound(p.mass, p.I_Sc_B.norm() + p.mass * reach * reach);
   double worst = 0;
   for (const double rho : {0.0, 0.5, -1.5}) {
-    Eigen::VectorXd x = sc.packHubState(HubState{}), acc;
+    Eigen::VectorXd x = sc.layout().pack(HubState{}), acc;
     x(at) = rho;
-    sc.accelerations(x, &acc, Method::kBackSubstitution);
+    acc = Evaluator(sc, Method::kBackSubstitution).accelerations(x);
     worst = std::max(worst, std::abs(acc(6) / expected - 1));
   }
   double worstHistory = 0;
   const double duration = 2.0;
   const double scale = 0.5 * expected * duration * duration;
-  run(sc, sc.packHubState(HubState{}), duration, [&](double t, const Eigen::VectorXd& y) {
+  run(sc, sc.layout().pack(HubState{}), duration, [&](double t, const Eigen::VectorXd& y) {
     worstHistory = std::max(worstHistory, std::abs(y(at) - 0.5 * expected * t * t) / scale);
   });
   std::cout << "translating body motor: rho_ddot relative error " << worst << ", history " << worstHistory
@@ -73,12 +73,12 @@ TEST(TranslatingBodyHeavyHub, MotorForceAcceleratesRhoByForceOverMass) {
 }
 
 TEST(TranslatingBodyHeavyHub, SpringOscillatesAtSqrtKOverM) {
-  Spacecraft sc(veryHeavyHub());
+  Model sc(veryHeavyHub());
   Slider::Params p = offsetSlider();
   p.k = 100;
   sc.add<gen::TranslatingBody>(p);
-  const auto at = offsetOf(sc.stateOffset<gen::TranslatingBody>(0));
-  Eigen::VectorXd x = sc.packHubState(HubState{});
+  const auto at = offsetOf(sc.layout().coordinates<gen::TranslatingBody>(0));
+  Eigen::VectorXd x = sc.layout().pack(HubState{});
   x(at) = 0.1;
   std::vector<double> t, rho;
   run(sc, x, 20.0, [&](double time, const Eigen::VectorXd& y) {
@@ -122,22 +122,22 @@ SliderVsSlosh compareSliderWithSlosh(const Mat3& I_Sc_B) {
   s.omega_BN_B = Vec3(0.3, -0.5, 0.8);
   const double rho = 0.3, rhoDot = -0.4;
   SliderVsSlosh r;
-  const auto accelerations = [&](const Spacecraft& sc, std::size_t offset) {
-    Eigen::VectorXd x = sc.packHubState(s), acc;
+  const auto accelerations = [&](const Model& sc, std::size_t offset) {
+    Eigen::VectorXd x = sc.layout().pack(s), acc;
     x(offsetOf(offset)) = rho;
     x(offsetOf(offset) + 1) = rhoDot;
-    sc.accelerations(x, &acc, Method::kBackSubstitution);
+    acc = Evaluator(sc, Method::kBackSubstitution).accelerations(x);
     return acc;
   };
-  Spacecraft a(hub);
+  Model a(hub);
   a.add<gen::TranslatingBody>(p);
-  r.slider = accelerations(a, a.stateOffset<gen::TranslatingBody>(0));
-  Spacecraft b(hub);
+  r.slider = accelerations(a, a.layout().coordinates<gen::TranslatingBody>(0));
+  Model b(hub);
   b.add<gen::LinearSpringMassDamper>(q);
-  r.slosh = accelerations(b, b.stateOffset<gen::LinearSpringMassDamper>(0));
-  Spacecraft c(augmented);
+  r.slosh = accelerations(b, b.layout().coordinates<gen::LinearSpringMassDamper>(0));
+  Model c(augmented);
   c.add<gen::LinearSpringMassDamper>(q);
-  r.sloshOnAugmentedHub = accelerations(c, c.stateOffset<gen::LinearSpringMassDamper>(0));
+  r.sloshOnAugmentedHub = accelerations(c, c.layout().coordinates<gen::LinearSpringMassDamper>(0));
   return r;
 }
 

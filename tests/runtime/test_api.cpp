@@ -1,9 +1,10 @@
-// Method names, parameter validation, state layout.
+// Parameter validation, state layout, workspaces.
 #include <gtest/gtest.h>
 
 #include <backsub/errors.h>
 #include <backsub/mrp.h>
-#include <backsub/spacecraft.h>
+#include <backsub/backsub.h>
+#include <backsub/full_matrix.h>
 
 #include <cmath>
 #include <functional>
@@ -18,29 +19,6 @@ namespace backsub {
 namespace {
 
 using namespace testsupport;
-
-TEST(Method, NamesRoundTrip) {
-  for (const Method m : {Method::kBackSubstitution, Method::kHouseholderQR, Method::kColPivHouseholderQR,
-                         Method::kPartialPivLU, Method::kLDLT}) {
-    EXPECT_EQ(parseMethod(methodName(m)), m);
-  }
-  EXPECT_EQ(parseMethod("backsub"), Method::kBackSubstitution);
-  EXPECT_EQ(parseMethod("householder-qr"), Method::kHouseholderQR);
-  EXPECT_EQ(parseMethod("col-piv-qr"), Method::kColPivHouseholderQR);
-  EXPECT_EQ(parseMethod("lu"), Method::kPartialPivLU);
-  EXPECT_EQ(parseMethod("ldlt"), Method::kLDLT);
-}
-
-TEST(Method, UnknownNameIsAnInputErrorNamingTheOption) {
-  for (const char* bad : {"", "qr", "BACKSUB", "ldlt "}) {
-    try {
-      parseMethod(bad);
-      ADD_FAILURE() << "accepted '" << bad << "'";
-    } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()).rfind("--method: ", 0), 0u) << e.what();
-    }
-  }
-}
 
 // A value that breaks `rule`, of the parameter's own type.
 template <class V>
@@ -65,7 +43,7 @@ BACKSUB_INSTANTIATE_EFFECTOR_CASES(EffectorValidation);
 // Every parameter of every type, broken in turn, is rejected with "<list>[i].<name>: ...".
 TEST_P(EffectorValidation, EveryBrokenParameterIsRejectedByName) {
   Rng rng(1);
-  Spacecraft sc(plausibleHubParams());
+  Model sc(plausibleHubParams());
   int checked = 0;
   forEachEffectorType([&](auto tag) {
     using E = typename decltype(tag)::Effector;
@@ -95,7 +73,7 @@ TEST_P(EffectorValidation, EveryBrokenParameterIsRejectedByName) {
   EXPECT_GT(checked, 0);
 }
 
-// The generators of tests/support must only produce what Spacecraft accepts, wide ranges included.
+// The generators of tests/support must only produce what Model accepts, wide ranges included.
 TEST(Validation, RandomParametersAreAlwaysValid) {
   Rng rng(11);
   for (int i = 0; i < 2000; ++i) {
@@ -111,19 +89,19 @@ TEST(Validation, RandomParametersAreAlwaysValid) {
 TEST(Validation, HubAndLoads) {
   HubParams hub = plausibleHubParams();
   hub.mass = -1;
-  EXPECT_THROW(Spacecraft{hub}, InputError);
+  EXPECT_THROW(Model{hub}, InputError);
   hub = plausibleHubParams();
   hub.I_Bc_B(0, 1) = 5;  // not symmetric
   try {
-    Spacecraft sc(hub);
+    Model sc(hub);
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("hub.I_Bc_B: ", 0), 0u) << e.what();
   }
   // A flat plate sits on the triangle inequality and is valid.
   hub.I_Bc_B = Vec3(100, 200, 300).asDiagonal();
-  EXPECT_NO_THROW(Spacecraft{hub});
-  Spacecraft sc(plausibleHubParams());
+  EXPECT_NO_THROW(Model{hub});
+  Model sc(plausibleHubParams());
   EXPECT_THROW(sc.setGravity(-1), InputError);
   EXPECT_THROW(sc.setExternalLoads(Vec3(NAN, 0, 0), Vec3::Zero()), InputError);
 }
@@ -131,7 +109,7 @@ TEST(Validation, HubAndLoads) {
 // Type-major layout whatever order effectors are added in.
 TEST(Layout, StateFollowsTypeOrderThenInsertionOrder) {
   Rng rng(2);
-  Spacecraft sc(plausibleHubParams());
+  Model sc(plausibleHubParams());
   // Add in reverse type order, two of each, interleaved.
   std::vector<std::function<void()>> adders;
   forEachEffectorType([&](auto tag) {
@@ -142,31 +120,31 @@ TEST(Layout, StateFollowsTypeOrderThenInsertionOrder) {
     for (auto& add : adders) add();
   }
   std::size_t expected = 12;
-  sc.forEachEffector([&](auto tag, std::size_t, const auto&, std::size_t offset) {
+  forEachEffector(sc, [&](auto tag, std::size_t, const auto&, std::size_t offset) {
     EXPECT_EQ(offset, expected);
     expected += 2 * static_cast<std::size_t>(decltype(tag)::Effector::kNumCoords);
   });
-  EXPECT_EQ(expected, sc.stateSize());
-  EXPECT_EQ(sc.stateSize(), 12 + 2 * sc.numCoordinates());
+  EXPECT_EQ(expected, static_cast<std::size_t>(sc.layout().size()));
+  EXPECT_EQ(static_cast<std::size_t>(sc.layout().size()), 12 + 2 * static_cast<std::size_t>(sc.layout().numCoordinates()));
 }
 
 TEST(Layout, DerivativeKinematicsAndPacking) {
   Rng rng(3);
-  Spacecraft sc = randomSpacecraft(rng, countsOfEach(3));
+  Model sc = randomSpacecraft(rng, countsOfEach(3));
   const Eigen::VectorXd x = randomState(sc, rng);
-  const HubState hub = sc.unpackHubState(x);
-  EXPECT_EQ(sc.packHubState(hub).head<12>(), x.head<12>());
+  const HubState hub = sc.layout().unpackHub(x);
+  EXPECT_EQ(sc.layout().pack(hub).head<12>(), x.head<12>());
   Eigen::VectorXd xDot;
-  sc.derivatives(x, &xDot);
-  ASSERT_EQ(static_cast<std::size_t>(xDot.size()), sc.stateSize());
+  Evaluator(sc).derivatives(x, &xDot);
+  ASSERT_EQ(static_cast<std::size_t>(xDot.size()), static_cast<std::size_t>(sc.layout().size()));
   EXPECT_EQ(xDot.head<3>(), hub.v_BN_N);
   EXPECT_EQ(xDot.segment<3>(6), mrpRate(hub.sigma_BN, hub.omega_BN_B));
   Eigen::VectorXd acc;
-  sc.accelerations(x, &acc, Method::kBackSubstitution);
+  acc = Evaluator(sc, Method::kBackSubstitution).accelerations(x);
   EXPECT_EQ(xDot.segment<3>(3), acc.head<3>());
   EXPECT_EQ(xDot.segment<3>(9), acc.segment<3>(3));
   std::size_t coordinate = 0;
-  sc.forEachEffector([&](auto tag, std::size_t, const auto&, std::size_t offset) {
+  forEachEffector(sc, [&](auto tag, std::size_t, const auto&, std::size_t offset) {
     constexpr int n = decltype(tag)::Effector::kNumCoords;
     const auto at = static_cast<Eigen::Index>(offset);
     for (int j = 0; j < n; ++j, ++coordinate) {
@@ -174,23 +152,29 @@ TEST(Layout, DerivativeKinematicsAndPacking) {
       EXPECT_EQ(xDot(at + n + j), acc(6 + static_cast<Eigen::Index>(coordinate)));
     }
   });
-  EXPECT_THROW(sc.derivatives(Eigen::VectorXd::Zero(5), &xDot), std::invalid_argument);
+  Workspace ws(sc);
+  const Eigen::VectorXd wrongSize = Eigen::VectorXd::Zero(5);
+  EXPECT_THROW(derivatives(sc, ws, wrongSize, &xDot), std::invalid_argument);
 }
 
-// Solving, then adding effectors, then solving again must resize every workspace.
-TEST(Layout, AddingAfterSolvingResizesTheWorkspace) {
+// A workspace sized before an effector was added is refused, not overrun; a new one works.
+TEST(Layout, WorkspaceFromBeforeAnAddIsRefused) {
   Rng rng(4);
-  Spacecraft sc(plausibleHubParams());
+  Model sc(plausibleHubParams());
   for (int round = 0; round < 3; ++round) {
     const Eigen::VectorXd x = randomState(sc, rng);
-    Eigen::VectorXd a, b;
-    sc.accelerations(x, &a, Method::kBackSubstitution);
-    sc.accelerations(x, &b, Method::kHouseholderQR);
-    ASSERT_EQ(static_cast<std::size_t>(a.size()), 6 + sc.numCoordinates());
-    EXPECT_LT((a - b).norm(), 1e-10 * a.norm());
+    Workspace ws(sc);
+    FullMatrixWorkspace full(sc);
+    accelerations(sc, ws, x);
+    fullMatrixAccelerations(sc, full, DenseSolver::kHouseholderQR, x);
+    ASSERT_EQ(ws.acc.size(), 6 + sc.layout().numCoordinates());
+    EXPECT_LT((ws.acc - full.acc).norm(), 1e-10 * ws.acc.norm());
     forEachEffectorType([&](auto tag) {
       sc.add(tag, randomParams<typename decltype(tag)::Effector>(rng));
     });
+    const Eigen::VectorXd y = randomState(sc, rng);
+    EXPECT_THROW(accelerations(sc, ws, y), std::invalid_argument);
+    EXPECT_THROW(fullMatrixAccelerations(sc, full, DenseSolver::kHouseholderQR, y), std::invalid_argument);
   }
 }
 

@@ -30,16 +30,17 @@ struct Drifts {
 };
 
 // RK4 at dt = 1e-3 for `duration`, tracking the largest relative drift of each quantity.
-Drifts simulate(const Spacecraft& sc, Eigen::VectorXd x, double duration) {
+Drifts simulate(const Model& sc, Eigen::VectorXd x, double duration) {
   const double dt = 1e-3;
-  const Diagnostics d0 = sc.diagnostics(x);
+  const Diagnostics d0 = diagnostics(sc, x);
   Drifts drift;
   double previousEnergy = d0.totalEnergy;
   RK4Workspace ws;
+  Evaluator evaluator(sc);
   const long steps = std::lround(duration / dt);
   for (long i = 0; i < steps; ++i) {
-    rk4Step(sc, Method::kBackSubstitution, dt, &x, &ws);
-    const Diagnostics d = sc.diagnostics(x);
+    rk4Step(evaluator, dt, &x, &ws);
+    const Diagnostics d = diagnostics(sc, x);
     drift.energy = std::max(drift.energy, relative(d.totalEnergy, d0.totalEnergy));
     drift.momentum = std::max(drift.momentum, relative(d.angularMomentum_N, d0.angularMomentum_N));
     drift.rotationalEnergy =
@@ -69,7 +70,7 @@ class Conservation : public ::testing::TestWithParam<EffectorCase> {};
 BACKSUB_INSTANTIATE_EFFECTOR_CASES(Conservation);
 
 TEST_P(Conservation, FreeSpaceEnergyAndAngularMomentum) {
-  const Spacecraft sc = plausibleSpacecraft(GetParam().counts(3), 11, /*damping=*/false, /*actuators=*/false);
+  const Model sc = plausibleSpacecraft(GetParam().counts(3), 11, /*damping=*/false, /*actuators=*/false);
   const Drifts d = simulate(sc, plausibleState(sc, 12), 10.0);
   report(GetParam().name + " free space", d);
   EXPECT_LT(d.energy, 1e-10);
@@ -81,7 +82,7 @@ TEST_P(Conservation, FreeSpaceEnergyAndAngularMomentum) {
 // In a point-mass field applied uniformly at C, C follows a Kepler orbit and the motion about C
 // is torque-free: orbital and rotational quantities are conserved separately.
 TEST_P(Conservation, InOrbitOrbitalAndRotationalQuantities) {
-  Spacecraft sc = plausibleSpacecraft(GetParam().counts(3), 21, /*damping=*/false, /*actuators=*/false);
+  Model sc = plausibleSpacecraft(GetParam().counts(3), 21, /*damping=*/false, /*actuators=*/false);
   sc.setGravity(kMuEarth);
   Eigen::VectorXd x = plausibleState(sc, 22);
   const Vec3 r_BN_N(7000e3, 300e3, -200e3);
@@ -99,7 +100,7 @@ TEST_P(Conservation, InOrbitOrbitalAndRotationalQuantities) {
 }
 
 TEST_P(Conservation, DampedEnergyNeverRisesAndMomentumIsKept) {
-  const Spacecraft sc = plausibleSpacecraft(GetParam().counts(3), 31, /*damping=*/true, /*actuators=*/false);
+  const Model sc = plausibleSpacecraft(GetParam().counts(3), 31, /*damping=*/true, /*actuators=*/false);
   const Drifts d = simulate(sc, plausibleState(sc, 32), 10.0);
   report(GetParam().name + " damped", d);
   EXPECT_LT(d.largestEnergyRise, 1e-12);
@@ -130,7 +131,7 @@ TEST_P(Balance, MomentumAndEnergyRatesMatchTheLoads) {
   options.damping = false;
   options.actuators = false;
   for (int trial = 0; trial < 12; ++trial) {
-    Spacecraft sc = randomSpacecraft(rng, GetParam().randomCounts(rng, 5), options);
+    Model sc = randomSpacecraft(rng, GetParam().randomCounts(rng, 5), options);
     const Vec3 force_B = uniformVector(rng, 50.0);
     const Vec3 torque_B = uniformVector(rng, 20.0);
     sc.setExternalLoads(force_B, torque_B);
@@ -138,9 +139,9 @@ TEST_P(Balance, MomentumAndEnergyRatesMatchTheLoads) {
     Eigen::VectorXd x = randomState(sc, rng);
     if (trial % 2 == 1) x.head<3>() += Vec3(20, -10, 15);
     Eigen::VectorXd xDot;
-    sc.derivatives(x, &xDot);
+    Evaluator(sc).derivatives(x, &xDot);
 
-    const Diagnostics d = sc.diagnostics(x);
+    const Diagnostics d = diagnostics(sc, x);
     const Mat3 dcm_NB = dcmFromMrp(x.segment<3>(6)).transpose();
     const Vec3 force_N = dcm_NB * force_B;
     const double r = d.r_CN_N.norm();
@@ -153,13 +154,13 @@ TEST_P(Balance, MomentumAndEnergyRatesMatchTheLoads) {
 
     const double h = 1e-4;
     const Vec3 pDot = rateAlongFlow(x, xDot, h, [&](const Eigen::VectorXd& y) -> Vec3 {
-      return sc.diagnostics(y).linearMomentum_N;
+      return diagnostics(sc, y).linearMomentum_N;
     });
     const Vec3 hDot = rateAlongFlow(x, xDot, h, [&](const Eigen::VectorXd& y) -> Vec3 {
-      return sc.diagnostics(y).angularMomentum_N;
+      return diagnostics(sc, y).angularMomentum_N;
     });
     const double eDot = rateAlongFlow(x, xDot, h, [&](const Eigen::VectorXd& y) {
-      return sc.diagnostics(y).totalEnergy;
+      return diagnostics(sc, y).totalEnergy;
     });
     // Rounding in the difference quotient is ~1e-16 |Q| / h; the bars sit well above it.
     EXPECT_LT((pDot - expectedPDot).norm(), 1e-8 * (expectedPDot.norm() + d.linearMomentum_N.norm()))
@@ -173,12 +174,12 @@ TEST_P(Balance, MomentumAndEnergyRatesMatchTheLoads) {
 
 TEST(Diagnostics, OrbitalPlusRotationalIsTotal) {
   Rng rng(8);
-  Spacecraft sc = randomSpacecraft(rng, countsOfEach(4));
+  Model sc = randomSpacecraft(rng, countsOfEach(4));
   sc.setGravity(kMuEarth);
   Eigen::VectorXd x = randomState(sc, rng);
   x.head<3>() = Vec3(-4000e3, 5000e3, 1000e3);
   x.segment<3>(3) = Vec3(5000, 4000, 1000);
-  const Diagnostics d = sc.diagnostics(x);
+  const Diagnostics d = diagnostics(sc, x);
   EXPECT_NEAR(d.orbitalEnergy + d.rotationalEnergy, d.totalEnergy, 1e-12 * std::abs(d.totalEnergy));
   EXPECT_LT((d.orbitalAngularMomentum_N + d.rotationalAngularMomentum_N - d.angularMomentum_N).norm(),
             1e-12 * d.angularMomentum_N.norm());

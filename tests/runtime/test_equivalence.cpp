@@ -8,6 +8,7 @@
 #include <backsub/mrp.h>
 
 #include "effector_cases.h"
+#include "method_names.h"
 #include "random_system.h"
 
 namespace backsub {
@@ -36,20 +37,20 @@ TEST_P(Equivalence, BackSubstitutionMatchesEveryFullMatrixSolver) {
   Rng rng(20240601);
   double worst = 0;
   for (int trial = 0; trial < 40; ++trial) {
-    Spacecraft sc = randomSpacecraft(rng, GetParam().randomCounts(rng, 20));
+    Model sc = randomSpacecraft(rng, GetParam().randomCounts(rng, 20));
     if (trial % 2 == 1) sc.setExternalLoads(uniformVector(rng, 50.0), uniformVector(rng, 20.0));
     for (const double rateScale : {0.01, 1.0, 10.0}) {
       const Eigen::VectorXd x = randomState(sc, rng, rangesWithRateScale(rateScale));
       Eigen::VectorXd reference;
-      sc.accelerations(x, &reference, Method::kBackSubstitution);
+      reference = Evaluator(sc, Method::kBackSubstitution).accelerations(x);
       ASSERT_TRUE(reference.allFinite());
       for (const Method method : kFullMatrixMethods) {
         Eigen::VectorXd acc;
-        sc.accelerations(x, &acc, method);
+        acc = Evaluator(sc, method).accelerations(x);
         const double relative = (acc - reference).norm() / reference.norm();
         worst = std::max(worst, relative);
-        EXPECT_LT(relative, 1e-10) << methodName(method) << ", trial " << trial << ", rate scale "
-                                   << rateScale << ", " << sc.numCoordinates() << " coordinates";
+        EXPECT_LT(relative, 1e-10) << cli::methodName(method) << ", trial " << trial << ", rate scale "
+                                   << rateScale << ", " << static_cast<std::size_t>(sc.layout().numCoordinates()) << " coordinates";
       }
     }
   }
@@ -61,17 +62,17 @@ TEST_P(Equivalence, BackSubstitutionMatchesEveryFullMatrixSolver) {
 TEST_P(Equivalence, DerivativesAgreeAcrossMethods) {
   Rng rng(77);
   for (int trial = 0; trial < 10; ++trial) {
-    Spacecraft sc = randomSpacecraft(rng, GetParam().randomCounts(rng, 6));
+    Model sc = randomSpacecraft(rng, GetParam().randomCounts(rng, 6));
     sc.setGravity(3.986004415e14);
     sc.setExternalLoads(uniformVector(rng, 5.0), uniformVector(rng, 5.0));
     Eigen::VectorXd x = randomState(sc, rng);
     x.head<3>() = Vec3(7.0e6, -1.0e6, 2.0e5);
     Eigen::VectorXd reference;
-    sc.derivatives(x, &reference);
+    Evaluator(sc).derivatives(x, &reference);
     for (const Method method : kFullMatrixMethods) {
       Eigen::VectorXd xDot;
-      sc.derivatives(x, &xDot, method);
-      EXPECT_LT((xDot - reference).norm(), 1e-10 * reference.norm()) << methodName(method);
+      Evaluator(sc, method).derivatives(x, &xDot);
+      EXPECT_LT((xDot - reference).norm(), 1e-10 * reference.norm()) << cli::methodName(method);
     }
   }
 }
@@ -83,19 +84,19 @@ BACKSUB_INSTANTIATE_EFFECTOR_CASES(MassMatrix);
 TEST_P(MassMatrix, EffectorBlocksAreZeroAndMatrixIsSymmetricPositiveDefinite) {
   Rng rng(4242);
   for (int trial = 0; trial < 20; ++trial) {
-    const Spacecraft sc = randomSpacecraft(rng, GetParam().randomCounts(rng, 20));
+    const Model sc = randomSpacecraft(rng, GetParam().randomCounts(rng, 20));
     const Eigen::VectorXd x = randomState(sc, rng, rangesWithRateScale(3.0));
     Eigen::MatrixXd M;
     Eigen::VectorXd f;
-    sc.massMatrix(x, &M, &f);
-    const Eigen::Index n = static_cast<Eigen::Index>(6 + sc.numCoordinates());
+    massMatrix(sc, x, &M, &f);
+    const Eigen::Index n = static_cast<Eigen::Index>(6 + static_cast<std::size_t>(sc.layout().numCoordinates()));
     ASSERT_EQ(M.rows(), n);
     ASSERT_EQ(f.size(), n);
 
     // Each effector's own rows and columns; everything else below the hub rows must be 0.
     Eigen::MatrixXi owner = Eigen::MatrixXi::Constant(n, 1, -1);
     int id = 0;
-    sc.forEachEffector([&](auto tag, std::size_t, const auto&, std::size_t offset) {
+    forEachEffector(sc, [&](auto tag, std::size_t, const auto&, std::size_t offset) {
       constexpr int nq = decltype(tag)::Effector::kNumCoords;
       const Eigen::Index row = 6 + static_cast<Eigen::Index>(offset - 12) / 2;
       owner.block(row, 0, nq, 1).setConstant(id++);
@@ -120,12 +121,12 @@ TEST_P(MassMatrix, EffectorBlocksAreZeroAndMatrixIsSymmetricPositiveDefinite) {
 TEST_P(MassMatrix, IsTheHessianOfKineticEnergy) {
   Rng rng(99);
   for (int trial = 0; trial < 5; ++trial) {
-    const Spacecraft sc = randomSpacecraft(rng, GetParam().randomCounts(rng, 5));
+    const Model sc = randomSpacecraft(rng, GetParam().randomCounts(rng, 5));
     Eigen::VectorXd x = randomState(sc, rng);
-    const Eigen::Index n = static_cast<Eigen::Index>(6 + sc.numCoordinates());
+    const Eigen::Index n = static_cast<Eigen::Index>(6 + static_cast<std::size_t>(sc.layout().numCoordinates()));
     // Where each generalized speed lives in the state (v_BN_B is set through v_BN_N).
     std::vector<Eigen::Index> rateIndex;
-    sc.forEachEffector([&](auto tag, std::size_t, const auto&, std::size_t offset) {
+    forEachEffector(sc, [&](auto tag, std::size_t, const auto&, std::size_t offset) {
       constexpr int nq = decltype(tag)::Effector::kNumCoords;
       for (int j = 0; j < nq; ++j) rateIndex.push_back(static_cast<Eigen::Index>(offset) + nq + j);
     });
@@ -135,7 +136,7 @@ TEST_P(MassMatrix, IsTheHessianOfKineticEnergy) {
       y.segment<3>(3) = dcm_NB * u.head<3>();
       y.segment<3>(9) = u.segment<3>(3);
       for (Eigen::Index k = 0; k < n - 6; ++k) y(rateIndex[static_cast<std::size_t>(k)]) = u(6 + k);
-      return sc.diagnostics(y).totalEnergy;
+      return diagnostics(sc, y).totalEnergy;
     };
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
     const double e0 = energyAt(zero);
@@ -150,7 +151,7 @@ TEST_P(MassMatrix, IsTheHessianOfKineticEnergy) {
     }
     Eigen::MatrixXd M;
     Eigen::VectorXd f;
-    sc.massMatrix(x, &M, &f);
+    massMatrix(sc, x, &M, &f);
     EXPECT_LT((M - reference).norm(), 1e-10 * reference.norm());
   }
 }

@@ -17,21 +17,21 @@ using namespace testsupport;
 
 // A hub coasting without rotation: r_BN = r0 + v t exactly, so the state at an output tells the
 // time it was really taken at.
-Spacecraft coastingHub(Eigen::VectorXd* x) {
+Model coastingHub(Eigen::VectorXd* x) {
   HubParams hub;
   hub.mass = 100;
   hub.I_Bc_B = Vec3(10, 20, 25).asDiagonal();
-  Spacecraft sc(hub);
+  Model sc(hub);
   HubState s;
   s.r_BN_N = Vec3(1, 2, 3);
   s.v_BN_N = Vec3(0.5, -0.25, 2.0);
-  *x = sc.packHubState(s);
+  *x = sc.layout().pack(s);
   return sc;
 }
 
 TEST(RK4, OutputsEveryNthStepAndAtTheEnd) {
   Eigen::VectorXd x;
-  const Spacecraft sc = coastingHub(&x);
+  const Model sc = coastingHub(&x);
   const Eigen::VectorXd x0 = x;
   IntegratorSettings settings;
   settings.dt = 0.1;
@@ -55,7 +55,7 @@ TEST(RK4, OutputsEveryNthStepAndAtTheEnd) {
 
 TEST(RK4, StopsWhenTheCallbackSaysSo) {
   Eigen::VectorXd x;
-  const Spacecraft sc = coastingHub(&x);
+  const Model sc = coastingHub(&x);
   IntegratorSettings settings;
   int calls = 0;
   const IntegrationStats stats = integrate(sc, Method::kBackSubstitution, settings, 1.0, 10, &x,
@@ -70,11 +70,11 @@ TEST(RK4, FourthOrderConvergence) {
   hub.mass = 100;
   hub.r_BcB_B = Vec3(0.1, 0.2, 0.3);
   hub.I_Bc_B = Vec3(10, 20, 25).asDiagonal();
-  const Spacecraft sc(hub);
+  const Model sc(hub);
   HubState s;
   s.omega_BN_B = Vec3(1.0, 2.0, -1.5);
   auto finalState = [&](double dt) {
-    Eigen::VectorXd x = sc.packHubState(s);
+    Eigen::VectorXd x = sc.layout().pack(s);
     IntegratorSettings settings;
     settings.dt = dt;
     integrate(sc, Method::kBackSubstitution, settings, 2.0, 1000000, &x, nullptr);
@@ -88,7 +88,7 @@ TEST(RK4, FourthOrderConvergence) {
 
 TEST(RKF45, LandsExactlyOnEveryOutputTime) {
   Eigen::VectorXd x;
-  const Spacecraft sc = coastingHub(&x);
+  const Model sc = coastingHub(&x);
   const Eigen::VectorXd x0 = x;
   IntegratorSettings settings;
   settings.kind = IntegratorSettings::Kind::kRKF45;
@@ -109,7 +109,7 @@ TEST(RKF45, MatchesAFineRK4Reference) {
   hub.mass = 100;
   hub.r_BcB_B = Vec3(0.1, 0.2, 0.3);
   hub.I_Bc_B = Vec3(10, 20, 25).asDiagonal();
-  Spacecraft sc(hub);
+  Model sc(hub);
   Rng rng(6);
   forEachEffectorType([&](auto tag) {
     sc.add(tag, randomParams<typename decltype(tag)::Effector>(rng, plausibleRanges()));
@@ -135,7 +135,7 @@ TEST(RKF45, MatchesAFineRK4Reference) {
 
 TEST(Integrate, RejectsInvalidSettingsNamingTheField) {
   Eigen::VectorXd x;
-  const Spacecraft sc = coastingHub(&x);
+  const Model sc = coastingHub(&x);
   auto messageOf = [&](IntegratorSettings s, double duration, int every) -> std::string {
     try {
       integrate(sc, Method::kBackSubstitution, s, duration, every, &x, nullptr);

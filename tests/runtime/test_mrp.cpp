@@ -45,7 +45,7 @@ TEST(Mrp, KinematicsMatchDcmRate) {
 
 TEST(Mrp, ShadowSetSwitchOnlyBeyondUnitNorm) {
   Rng rng(5);
-  const Spacecraft sc(randomHubParams(rng));
+  const Model sc(randomHubParams(rng));
   for (int i = 0; i < 100; ++i) {
     Eigen::VectorXd x = randomState(sc, rng);
     const double norm = uniform(rng, 0.0, 3.0);
@@ -72,13 +72,13 @@ void checkSpinAcrossSwitch(const IntegratorSettings& settings, double tolerance)
   HubParams hub;
   hub.mass = 500;
   hub.I_Bc_B = R * Vec3(400, 500, 300).asDiagonal() * R.transpose();
-  const Spacecraft sc(hub);
+  const Model sc(hub);
   const Vec3 e = R.col(0);
   const double rate = 1.3, phi0 = 0.5;
   HubState s;
   s.sigma_BN = std::tan(phi0 / 4) * e;
   s.omega_BN_B = rate * e;
-  Eigen::VectorXd x = sc.packHubState(s);
+  Eigen::VectorXd x = sc.layout().pack(s);
   int switches = 0;
   double previousAlong = s.sigma_BN.dot(e);
   double worst = 0;

@@ -120,17 +120,18 @@ TEST(NoAllocation, CountersSeeHeapAllocations) {
 
 // A ten-panel, ten-particle spacecraft (ten of every generated type).
 TEST(NoAllocation, MillionBackSubstitutionDerivativeCalls) {
-  Spacecraft sc = plausibleSpacecraft(countsOfEach(10), 3);
+  Model sc = plausibleSpacecraft(countsOfEach(10), 3);
   sc.setExternalLoads(Vec3(1, 2, 3), Vec3(0.1, 0.2, 0.3));
   sc.setGravity(3.986004415e14);
   Eigen::VectorXd x = plausibleState(sc, 4);
   x.head<3>() = Vec3(7000e3, 0, 0);
   Eigen::VectorXd xDot(x.size());
   double checksum = 0;
+  Workspace ws(sc);
   const Counts before = now();
   for (int i = 0; i < 1000000; ++i) {
-    x(9) = 1e-3 * (i % 7);  // vary the input so nothing is hoisted out of the loop
-    sc.derivatives(x, &xDot, Method::kBackSubstitution);
+    x(StateLayout::kRate) = 1e-3 * (i % 7);  // vary the input so nothing is hoisted out of the loop
+    derivatives(sc, ws, x, &xDot);
     checksum += xDot(15);
   }
   EXPECT_EQ(now().newCalls - before.newCalls, 0);
@@ -139,12 +140,13 @@ TEST(NoAllocation, MillionBackSubstitutionDerivativeCalls) {
 }
 
 TEST(NoAllocation, RK4StepsWithAWarmWorkspace) {
-  const Spacecraft sc = plausibleSpacecraft(countsOfEach(10), 5);
+  const Model sc = plausibleSpacecraft(countsOfEach(10), 5);
   Eigen::VectorXd x = plausibleState(sc, 6);
   RK4Workspace ws;
-  rk4Step(sc, Method::kBackSubstitution, 1e-3, &x, &ws);  // sizes the workspace
+  Evaluator evaluator(sc);
+  rk4Step(evaluator, 1e-3, &x, &ws);  // sizes the workspace
   const Counts before = now();
-  for (int i = 0; i < 10000; ++i) rk4Step(sc, Method::kBackSubstitution, 1e-3, &x, &ws);
+  for (int i = 0; i < 10000; ++i) rk4Step(evaluator, 1e-3, &x, &ws);
   EXPECT_EQ(now().newCalls - before.newCalls, 0);
   EXPECT_EQ(now().mallocCalls - before.mallocCalls, 0);
   EXPECT_TRUE(x.allFinite());

@@ -4,7 +4,7 @@
 // generated type gets its own cases without an edit. Use:
 //   class MySuite : public ::testing::TestWithParam<EffectorCase> {};
 //   BACKSUB_INSTANTIATE_EFFECTOR_CASES(MySuite);
-//   TEST_P(MySuite, Something) { Spacecraft sc = randomSpacecraft(rng, GetParam().counts(3)); }
+//   TEST_P(MySuite, Something) { Model sc = randomSpacecraft(rng, GetParam().counts(3)); }
 
 #include <gtest/gtest.h>
 

@@ -13,7 +13,8 @@
 #include <string>
 #include <type_traits>
 
-#include <backsub/spacecraft.h>
+#include <backsub/backsub.h>
+#include <backsub/full_matrix.h>
 
 namespace backsub::testsupport {
 
@@ -165,7 +166,7 @@ void switchOffLoads(typename Effector::Params* params, bool dampers, bool actuat
   });
 }
 
-inline void addEffectors(Spacecraft* sc, Rng& rng, const Counts& counts, const BuildOptions& o) {
+inline void addEffectors(Model* sc, Rng& rng, const Counts& counts, const BuildOptions& o) {
   forEachEffectorType([&](auto tag) {
     using Tag = decltype(tag);
     using E = typename Tag::Effector;
@@ -179,22 +180,22 @@ inline void addEffectors(Spacecraft* sc, Rng& rng, const Counts& counts, const B
   });
 }
 
-inline Spacecraft randomSpacecraft(Rng& rng, const Counts& counts, const BuildOptions& o = {}) {
-  Spacecraft sc(randomHubParams(rng));
+inline Model randomSpacecraft(Rng& rng, const Counts& counts, const BuildOptions& o = {}) {
+  Model sc(randomHubParams(rng));
   addEffectors(&sc, rng, counts, o);
   return sc;
 }
 
 // Hub ~750 kg (SPEC's default) with effectors drawn from plausibleRanges(); for benchmarks and
 // long simulations.
-inline Spacecraft plausibleSpacecraft(const Counts& counts, std::uint64_t seed = 1,
+inline Model plausibleSpacecraft(const Counts& counts, std::uint64_t seed = 1,
                                       bool damping = true, bool actuators = true) {
   Rng rng(seed);
   BuildOptions o;
   o.ranges = plausibleRanges();
   o.damping = damping;
   o.actuators = actuators;
-  Spacecraft sc(plausibleHubParams());
+  Model sc(plausibleHubParams());
   addEffectors(&sc, rng, counts, o);
   return sc;
 }
@@ -214,14 +215,14 @@ struct StateRanges {
 };
 
 // Random attitude with |sigma| < 1 (so no shadow switch is pending).
-inline Eigen::VectorXd randomState(const Spacecraft& sc, Rng& rng, const StateRanges& r = {}) {
+inline Eigen::VectorXd randomState(const Model& sc, Rng& rng, const StateRanges& r = {}) {
   HubState hub;
   hub.r_BN_N = uniformVector(rng, r.position);
   hub.v_BN_N = uniformVector(rng, r.velocity);
   hub.sigma_BN = randomUnitVector(rng) * uniform(rng, 0.0, 0.95);
   hub.omega_BN_B = uniformVector(rng, r.hubRate);
-  Eigen::VectorXd x = sc.packHubState(hub);
-  sc.forEachEffector([&](auto tag, std::size_t, const auto&, std::size_t offset) {
+  Eigen::VectorXd x = sc.layout().pack(hub);
+  forEachEffector(sc, [&](auto tag, std::size_t, const auto&, std::size_t offset) {
     constexpr int n = decltype(tag)::Effector::kNumCoords;
     for (int j = 0; j < n; ++j) {
       x(static_cast<Eigen::Index>(offset) + j) = uniform(rng, -r.coordinate, r.coordinate);
@@ -242,7 +243,7 @@ inline StateRanges plausibleStateRanges() {
   return r;
 }
 
-inline Eigen::VectorXd plausibleState(const Spacecraft& sc, std::uint64_t seed = 1) {
+inline Eigen::VectorXd plausibleState(const Model& sc, std::uint64_t seed = 1) {
   Rng rng(seed);
   return randomState(sc, rng, plausibleStateRanges());
 }

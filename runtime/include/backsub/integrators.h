@@ -1,10 +1,10 @@
 #pragma once
-// Integrators on the flat state vector of a Spacecraft. MRP shadow-set switch after each full step.
+// Integrators on the flat state vector (state_layout.h), through an Evaluator. MRP shadow-set switch after each full step.
 
 #include <Eigen/Core>
 #include <functional>
 
-#include <backsub/spacecraft.h>
+#include <backsub/evaluator.h>
 
 namespace backsub {
 
@@ -31,7 +31,12 @@ struct IntegrationStats {
 // advances with the 5th-order solution. Throws InputError for invalid settings (naming the
 // scenario field, e.g. "simulation.dt"), std::runtime_error if the state becomes non-finite or
 // the RKF45 step size underflows. An empty `output` is allowed.
-IntegrationStats integrate(const Spacecraft& sc, Method method, const IntegratorSettings& settings,
+IntegrationStats integrate(Evaluator& f, const IntegratorSettings& settings,
+                           double duration, int outputEvery, Eigen::VectorXd* x,
+                           const OutputCallback& output);
+
+// The same with an evaluator of its own.
+IntegrationStats integrate(const Model& model, Method method, const IntegratorSettings& settings,
                            double duration, int outputEvery, Eigen::VectorXd* x,
                            const OutputCallback& output);
 
@@ -40,17 +45,17 @@ IntegrationStats integrate(const Spacecraft& sc, Method method, const Integrator
 struct RK4Workspace {
   Eigen::VectorXd k1, k2, k3, k4, tmp;
 };
-void rk4Step(const Spacecraft& sc, Method method, double h, Eigen::VectorXd* x, RK4Workspace* ws);
+void rk4Step(Evaluator& f, double h, Eigen::VectorXd* x, RK4Workspace* ws);
 
 // One attempted RKF45 step of size h: on acceptance (returns true) x advances and gets the
 // shadow-set switch; either way *hNext is the step size the controller proposes next.
 struct RKF45Workspace {
   Eigen::VectorXd k1, k2, k3, k4, k5, k6, tmp, xNew;
 };
-bool rkf45Step(const Spacecraft& sc, Method method, const IntegratorSettings& settings, double h,
+bool rkf45Step(Evaluator& f, const IntegratorSettings& settings, double h,
                Eigen::VectorXd* x, double* hNext, RKF45Workspace* ws);
 
-// s <- -s / (s^T s) when |s| > 1 on the MRP at x[6..9), and nothing else.
+// s <- -s / (s^T s) when |s| > 1 on the state's MRP, and nothing else.
 void switchMrpShadowSet(Eigen::VectorXd* x);
 
 }  // namespace backsub

@@ -13,13 +13,15 @@
 
 #include <backsub/errors.h>
 #include <backsub/integrators.h>
-#include <backsub/spacecraft.h>
+#include <backsub/model.h>
 
 namespace backsub {
 
 // One effector of generated type T with its initial coordinates and rates.
 template <template <typename> class T>
 struct EffectorState {
+  template <typename Scalar>
+  using Of = T<Scalar>;
   using Type = T<double>;
   typename Type::Params params;
   typename Type::Coords q = Type::Coords::Zero();
@@ -91,23 +93,13 @@ std::string formatRoundTrip(double value);
 // printf "%.17g": the fixed 17 significant digits SPEC section 5 asks of `derivatives`.
 std::string format17(double value);
 
-// A Spacecraft with the scenario's hub, effectors (list order), external loads and gravity.
-std::unique_ptr<Spacecraft> buildSpacecraft(const Scenario& scenario);
-// The state vector (layout of spacecraft.h) of the scenario's initial state.
-Eigen::VectorXd initialState(const Scenario& scenario, const Spacecraft& sc);
-// Writes state x (of sc built from this scenario) back as the scenario's initial state.
-void setInitialState(Scenario* scenario, const Spacecraft& sc, const Eigen::VectorXd& x);
+// The model of the scenario's hub, effectors (list order), external loads and gravity.
+Model buildModel(const Scenario& scenario);
+// The state vector (state_layout.h) of the scenario's initial state.
+Eigen::VectorXd initialState(const Scenario& scenario, const Model& model);
+// Writes state x (of the model built from this scenario) back as the scenario's initial state.
+void setInitialState(Scenario* scenario, const Model& model, const Eigen::VectorXd& x);
 
-// Where one effector coordinate lives in the state vector, for generic output code.
-struct CoordinateSlot {
-  const char* listName;    // the type's kListName, e.g. "hinged_rigid_bodies"
-  std::size_t index;       // effector index within its list
-  const char* name;        // kCoordNames entry, e.g. "theta"
-  std::size_t offset;      // state index of the coordinate
-  std::size_t rateOffset;  // state index of its rate (and, in xDot, of its second derivative)
-};
-// Every coordinate of the scenario, in state-vector order.
-std::vector<CoordinateSlot> coordinateSlots(const Scenario& scenario, const Spacecraft& sc);
 // kListName of every generated type, in gen::EffectorTypes order.
 std::vector<const char*> effectorListNames();
 // Number of effectors in the list named listName (0 for an unknown name).

@@ -5,8 +5,16 @@
 
 #include <Eigen/Core>
 #include <Eigen/Cholesky>
+#include <cmath>
 
 namespace backsub::gen {
+
+// Generated code calls math functions unqualified: these for float and double, and those that
+// argument-dependent lookup finds for other Scalar types (Eigen's AutoDiffScalar, SIMD batches).
+using std::cos;
+using std::pow;
+using std::sin;
+using std::sqrt;
 
 template <typename Scalar>
 using Vec3 = Eigen::Matrix<Scalar, 3, 1>;

@@ -125,14 +125,14 @@ struct DualHingedRigidBody {
   // Kane's equations of this effector's bodies: M x = f with x = [rDDot_BN_B; omegaDot_BN_B; qDDot]; gravity excluded (it shifts rDDot uniformly).
   // Total ops: 827, temporaries: 169
   static void kaneTerms(const Params& p, const Constants& k, const Coords& q, const Coords& qDot, const Vec3<Scalar>& omega_BN_B, KaneTerms<Scalar, 2>* out) {
-    const Scalar tmp0 = std::sin(q(0));
-    const Scalar tmp1 = std::cos(q(0));
+    const Scalar tmp0 = sin(q(0));
+    const Scalar tmp1 = cos(q(0));
     const Scalar tmp2 = k.c(1)*tmp0 + p.dcm_H1B(0, 2)*tmp1;
     const Scalar tmp3 = k.c(2)*tmp2 + p.r_H1B_B(2);
     const Scalar tmp4 = p.mass1*tmp3;
-    const Scalar tmp5 = std::cos(q(1));
+    const Scalar tmp5 = cos(q(1));
     const Scalar tmp6 = tmp2*tmp5;
-    const Scalar tmp7 = std::sin(q(1));
+    const Scalar tmp7 = sin(q(1));
     const Scalar tmp8 = p.dcm_H1B(0, 2)*tmp0 + p.dcm_H1B(2, 2)*tmp1;
     const Scalar tmp9 = tmp6 - (tmp7*tmp8);
     const Scalar tmp10 = k.c(3)*tmp9 + k.c(4)*tmp2 + p.r_H1B_B(2);
@@ -359,11 +359,11 @@ struct DualHingedRigidBody {
   // Mass and first moment about B: what the center of mass needs (gravity).
   // Total ops: 58, temporaries: 7
   static void firstMoment(const Params& p, const Constants& k, const Coords& q, FirstMoment<Scalar>* out) {
-    const Scalar tmp0 = std::sin(q(0));
-    const Scalar tmp1 = std::cos(q(0));
+    const Scalar tmp0 = sin(q(0));
+    const Scalar tmp1 = cos(q(0));
     const Scalar tmp2 = k.c(8)*tmp0 + p.dcm_H1B(0, 0)*tmp1;
-    const Scalar tmp3 = std::cos(q(1));
-    const Scalar tmp4 = std::sin(q(1));
+    const Scalar tmp3 = cos(q(1));
+    const Scalar tmp4 = sin(q(1));
     const Scalar tmp5 = k.c(5)*tmp0 + p.dcm_H1B(0, 1)*tmp1;
     const Scalar tmp6 = k.c(1)*tmp0 + p.dcm_H1B(0, 2)*tmp1;
     out->mass = k.c(0);
@@ -376,14 +376,14 @@ struct DualHingedRigidBody {
   // Total ops: 690, temporaries: 119
   static void massProperties(const Params& p, const Coords& q, const Coords& qDot, MassProperties<Scalar>* out) {
     const Scalar tmp0 = -p.r_H1B_B(0);
-    const Scalar tmp1 = std::cos(q(0));
-    const Scalar tmp2 = std::sin(q(0));
+    const Scalar tmp1 = cos(q(0));
+    const Scalar tmp2 = sin(q(0));
     const Scalar tmp3 = p.dcm_H1B(0, 0)*tmp1 - (p.dcm_H1B(2, 0)*tmp2);
     const Scalar tmp4 = -(p.d1*tmp3) - tmp0;
     const Scalar tmp5 = p.mass1*tmp4;
-    const Scalar tmp6 = std::sin(q(1));
+    const Scalar tmp6 = sin(q(1));
     const Scalar tmp7 = p.dcm_H1B(0, 0)*tmp2 + p.dcm_H1B(2, 0)*tmp1;
-    const Scalar tmp8 = std::cos(q(1));
+    const Scalar tmp8 = cos(q(1));
     const Scalar tmp9 = tmp3*tmp8 - (tmp6*tmp7);
     const Scalar tmp10 = -(p.d2*tmp9) - (p.l1*tmp3) - tmp0;
     const Scalar tmp11 = p.mass2*tmp10;
@@ -524,8 +524,8 @@ struct DualHingedRigidBody {
   // Kinetic and potential energy, linear momentum and angular momentum about B.
   // Total ops: 436, temporaries: 69
   static void energyMomentum(const Params& p, const Coords& q, const Coords& qDot, const Vec3<Scalar>& v_BN_B, const Vec3<Scalar>& omega_BN_B, EnergyMomentum<Scalar>* out) {
-    const Scalar tmp0 = std::sin(q(0));
-    const Scalar tmp1 = std::cos(q(0));
+    const Scalar tmp0 = sin(q(0));
+    const Scalar tmp1 = cos(q(0));
     const Scalar tmp2 = p.dcm_H1B(0, 2)*tmp0 + p.dcm_H1B(2, 2)*tmp1;
     const Scalar tmp3 = -tmp2;
     const Scalar tmp4 = p.d1*qDot(0);
@@ -560,8 +560,8 @@ struct DualHingedRigidBody {
     const Scalar tmp33 = p.I_S1c_S1(0, 2)*tmp15 + p.I_S1c_S1(1, 2)*p.dcm_H1B(1, 2) + p.I_S1c_S1(2, 2)*tmp2;
     const Scalar tmp34 = p.I_S1c_S1(0, 0)*tmp15 + p.I_S1c_S1(0, 1)*p.dcm_H1B(1, 2) + p.I_S1c_S1(0, 2)*tmp2;
     const Scalar tmp35 = tmp21*(p.dcm_H1B(1, 0)*tmp32 + tmp18*tmp33 + tmp34*tmp9) + tmp25*(p.dcm_H1B(1, 1)*tmp32 + tmp12*tmp33 + tmp34*tmp6) + tmp26*(p.dcm_H1B(1, 2)*tmp32 + tmp15*tmp34 + tmp2*tmp33);
-    const Scalar tmp36 = std::cos(q(1));
-    const Scalar tmp37 = std::sin(q(1));
+    const Scalar tmp36 = cos(q(1));
+    const Scalar tmp37 = sin(q(1));
     const Scalar tmp38 = tmp15*tmp37;
     const Scalar tmp39 = tmp2*tmp36 + tmp38;
     const Scalar tmp40 = p.d2*qDot(1);

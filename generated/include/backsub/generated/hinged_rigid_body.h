@@ -95,8 +95,8 @@ struct HingedRigidBody {
   // Kane's equations of this effector's bodies: M x = f with x = [rDDot_BN_B; omegaDot_BN_B; qDDot]; gravity excluded (it shifts rDDot uniformly).
   // Total ops: 348, temporaries: 69
   static void kaneTerms(const Params& p, const Constants& k, const Coords& q, const Coords& qDot, const Vec3<Scalar>& omega_BN_B, KaneTerms<Scalar, 1>* out) {
-    const Scalar tmp0 = std::sin(q(0));
-    const Scalar tmp1 = std::cos(q(0));
+    const Scalar tmp0 = sin(q(0));
+    const Scalar tmp1 = cos(q(0));
     const Scalar tmp2 = k.c(0)*tmp0 + p.dcm_HB(0, 2)*tmp1;
     const Scalar tmp3 = k.c(1)*tmp2 + p.r_HB_B(2);
     const Scalar tmp4 = p.mass*tmp3;
@@ -219,8 +219,8 @@ struct HingedRigidBody {
   // Kane terms with this effector's coordinate eliminated (a division by the scalar M_qq): qDDot = ab * [rDDot_BN_B; omegaDot_BN_B] + c, and the contributions to the hub's A, B, C, D, vecTrans, vecRot.
   // Total ops: 414, temporaries: 87
   static void backSubstitution(const Params& p, const Constants& k, const Coords& q, const Coords& qDot, const Vec3<Scalar>& omega_BN_B, BackSubTerms<Scalar, 1>* out) {
-    const Scalar tmp0 = std::sin(q(0));
-    const Scalar tmp1 = std::cos(q(0));
+    const Scalar tmp0 = sin(q(0));
+    const Scalar tmp1 = cos(q(0));
     const Scalar tmp2 = k.c(16)*tmp0 + k.c(5)*tmp1;
     const Scalar tmp3 = k.c(0)*tmp1 + k.c(19)*tmp0;
     const Scalar tmp4 = (tmp3*tmp3);
@@ -360,8 +360,8 @@ struct HingedRigidBody {
   // Mass and first moment about B: what the center of mass needs (gravity).
   // Total ops: 20, temporaries: 2
   static void firstMoment(const Params& p, const Constants& k, const Coords& q, FirstMoment<Scalar>* out) {
-    const Scalar tmp0 = std::sin(q(0));
-    const Scalar tmp1 = std::cos(q(0));
+    const Scalar tmp0 = sin(q(0));
+    const Scalar tmp1 = cos(q(0));
     out->mass = p.mass;
     out->firstMoment_B(0) = p.mass*(k.c(1)*(k.c(5)*tmp0 + p.dcm_HB(0, 0)*tmp1) + p.r_HB_B(0));
     out->firstMoment_B(1) = p.mass*(k.c(1)*(k.c(2)*tmp0 + p.dcm_HB(0, 1)*tmp1) + p.r_HB_B(1));
@@ -371,8 +371,8 @@ struct HingedRigidBody {
   // Mass, first moment and inertia about B with their B-frame rates.
   // Total ops: 252, temporaries: 45
   static void massProperties(const Params& p, const Coords& q, const Coords& qDot, MassProperties<Scalar>* out) {
-    const Scalar tmp0 = std::cos(q(0));
-    const Scalar tmp1 = std::sin(q(0));
+    const Scalar tmp0 = cos(q(0));
+    const Scalar tmp1 = sin(q(0));
     const Scalar tmp2 = p.dcm_HB(0, 0)*tmp0 - (p.dcm_HB(2, 0)*tmp1);
     const Scalar tmp3 = -(p.d*tmp2) + p.r_HB_B(0);
     const Scalar tmp4 = p.mass*tmp3;
@@ -446,8 +446,8 @@ struct HingedRigidBody {
   // Kinetic and potential energy, linear momentum and angular momentum about B.
   // Total ops: 193, temporaries: 30
   static void energyMomentum(const Params& p, const Coords& q, const Coords& qDot, const Vec3<Scalar>& v_BN_B, const Vec3<Scalar>& omega_BN_B, EnergyMomentum<Scalar>* out) {
-    const Scalar tmp0 = std::sin(q(0));
-    const Scalar tmp1 = std::cos(q(0));
+    const Scalar tmp0 = sin(q(0));
+    const Scalar tmp1 = cos(q(0));
     const Scalar tmp2 = p.dcm_HB(0, 2)*tmp0 + p.dcm_HB(2, 2)*tmp1;
     const Scalar tmp3 = p.d*qDot(0);
     const Scalar tmp4 = p.dcm_HB(0, 1)*tmp1 - (p.dcm_HB(2, 1)*tmp0);

@@ -97,8 +97,8 @@ struct SpinningBody {
   // Kane's equations of this effector's bodies: M x = f with x = [rDDot_BN_B; omegaDot_BN_B; qDDot]; gravity excluded (it shifts rDDot uniformly).
   // Total ops: 373, temporaries: 77
   static void kaneTerms(const Params& p, const Constants& k, const Coords& q, const Coords& qDot, const Vec3<Scalar>& omega_BN_B, KaneTerms<Scalar, 1>* out) {
-    const Scalar tmp0 = std::cos(q(0));
-    const Scalar tmp1 = std::sin(q(0));
+    const Scalar tmp0 = cos(q(0));
+    const Scalar tmp1 = sin(q(0));
     const Scalar tmp2 = p.dcm_MB(0, 2)*tmp0 + p.dcm_MB(1, 2)*tmp1;
     const Scalar tmp3 = k.c(0)*tmp1 + p.dcm_MB(1, 2)*tmp0;
     const Scalar tmp4 = k.c(1) + p.r_ScM_S(0)*tmp2 + p.r_ScM_S(1)*tmp3;
@@ -229,8 +229,8 @@ struct SpinningBody {
   // Kane terms with this effector's coordinate eliminated (a division by the scalar M_qq): qDDot = ab * [rDDot_BN_B; omegaDot_BN_B] + c, and the contributions to the hub's A, B, C, D, vecTrans, vecRot.
   // Total ops: 439, temporaries: 95
   static void backSubstitution(const Params& p, const Constants& k, const Coords& q, const Coords& qDot, const Vec3<Scalar>& omega_BN_B, BackSubTerms<Scalar, 1>* out) {
-    const Scalar tmp0 = std::sin(q(0));
-    const Scalar tmp1 = std::cos(q(0));
+    const Scalar tmp0 = sin(q(0));
+    const Scalar tmp1 = cos(q(0));
     const Scalar tmp2 = k.c(7)*tmp0 + p.dcm_MB(1, 0)*tmp1;
     const Scalar tmp3 = k.c(20)*tmp0 + k.c(7)*tmp1;
     const Scalar tmp4 = p.r_ScM_S(0)*tmp2 + p.r_ScM_S(1)*tmp3;
@@ -378,8 +378,8 @@ struct SpinningBody {
   // Mass and first moment about B: what the center of mass needs (gravity).
   // Total ops: 35, temporaries: 2
   static void firstMoment(const Params& p, const Constants& k, const Coords& q, FirstMoment<Scalar>* out) {
-    const Scalar tmp0 = std::cos(q(0));
-    const Scalar tmp1 = std::sin(q(0));
+    const Scalar tmp0 = cos(q(0));
+    const Scalar tmp1 = sin(q(0));
     out->mass = p.mass;
     out->firstMoment_B(0) = p.mass*(k.c(8) + p.r_ScM_S(0)*(p.dcm_MB(0, 0)*tmp0 + p.dcm_MB(1, 0)*tmp1) + p.r_ScM_S(1)*(k.c(7)*tmp1 + p.dcm_MB(1, 0)*tmp0));
     out->firstMoment_B(1) = p.mass*(k.c(9) + p.r_ScM_S(0)*(p.dcm_MB(0, 1)*tmp0 + p.dcm_MB(1, 1)*tmp1) + p.r_ScM_S(1)*(k.c(3)*tmp1 + p.dcm_MB(1, 1)*tmp0));
@@ -389,8 +389,8 @@ struct SpinningBody {
   // Mass, first moment and inertia about B with their B-frame rates.
   // Total ops: 267, temporaries: 50
   static void massProperties(const Params& p, const Coords& q, const Coords& qDot, MassProperties<Scalar>* out) {
-    const Scalar tmp0 = std::cos(q(0));
-    const Scalar tmp1 = std::sin(q(0));
+    const Scalar tmp0 = cos(q(0));
+    const Scalar tmp1 = sin(q(0));
     const Scalar tmp2 = p.dcm_MB(0, 0)*tmp0 + p.dcm_MB(1, 0)*tmp1;
     const Scalar tmp3 = -(p.dcm_MB(0, 0)*tmp1) + p.dcm_MB(1, 0)*tmp0;
     const Scalar tmp4 = p.dcm_MB(2, 0)*p.r_ScM_S(2) + p.r_MB_B(0) + p.r_ScM_S(0)*tmp2 + p.r_ScM_S(1)*tmp3;
@@ -469,8 +469,8 @@ struct SpinningBody {
   // Kinetic and potential energy, linear momentum and angular momentum about B.
   // Total ops: 213, temporaries: 29
   static void energyMomentum(const Params& p, const Coords& q, const Coords& qDot, const Vec3<Scalar>& v_BN_B, const Vec3<Scalar>& omega_BN_B, EnergyMomentum<Scalar>* out) {
-    const Scalar tmp0 = std::sin(q(0));
-    const Scalar tmp1 = std::cos(q(0));
+    const Scalar tmp0 = sin(q(0));
+    const Scalar tmp1 = cos(q(0));
     const Scalar tmp2 = -(p.dcm_MB(0, 2)*tmp0) + p.dcm_MB(1, 2)*tmp1;
     const Scalar tmp3 = p.dcm_MB(0, 2)*tmp1 + p.dcm_MB(1, 2)*tmp0;
     const Scalar tmp4 = p.dcm_MB(0, 1)*tmp1 + p.dcm_MB(1, 1)*tmp0;

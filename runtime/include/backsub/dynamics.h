@@ -1,0 +1,111 @@
+#pragma once
+// The derivative path: back-substitution over a const model and a caller-owned workspace, for
+// any scalar type (double and float are compiled into the library; other scalars, such as an
+// automatic-differentiation type, instantiate these templates where they are used).
+//
+// Start reading here. accelerations() evaluates every body's generated back-substitution terms,
+// sums them into the hub's 3x3 blocks, solves the Schur complement for the hub's accelerations
+// and back-substitutes them into every effector's; derivatives() adds the kinematics. No body's
+// equations are written here: every term comes from the generated headers.
+
+#include <Eigen/Core>
+#include <Eigen/LU>  // the closed-form 3x3 inverse
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <backsub/model.h>
+#include <backsub/mrp.h>
+
+namespace backsub {
+
+namespace detail {
+template <typename Scalar, typename List>
+struct TermsTuple;
+template <typename Scalar, template <typename> class... Ts>
+struct TermsTuple<Scalar, gen::EffectorTypeList<Ts...>> {
+  using type = std::tuple<std::vector<gen::BackSubTerms<Scalar, 0>>,
+                          std::vector<gen::BackSubTerms<Scalar, Ts<Scalar>::kNumCoords>>...>;
+};
+}  // namespace detail
+
+// Per-caller scratch space of the derivative path: size it once from the model, then every call
+// is free of heap allocation. One per thread; it holds no model data.
+template <typename Scalar>
+struct WorkspaceTpl {
+  explicit WorkspaceTpl(const ModelTpl<Scalar>& model);
+
+  // [rDDot_BN_N; omegaDot_BN_B; qDDot] of the last accelerations() call (StateLayout order).
+  VectorX<Scalar> acc;
+  // Every body's back-substitution terms, by StateLayout block (the hub's first).
+  typename detail::TermsTuple<Scalar, gen::EffectorTypes>::type backSub;
+};
+using Workspace = WorkspaceTpl<double>;
+
+// Throws std::invalid_argument unless x has model.layout().size() elements.
+template <typename Scalar>
+void checkStateSize(const ModelTpl<Scalar>& model, Eigen::Index size);
+
+// Fills ws.acc by back-substitution. Allocation-free.
+template <typename Scalar>
+void accelerations(const ModelTpl<Scalar>& model, WorkspaceTpl<Scalar>& ws, const VectorX<Scalar>& x);
+
+// xDot = dx/dt by back-substitution (xDot is resized if needed). Allocation-free when sized.
+template <typename Scalar>
+void derivatives(const ModelTpl<Scalar>& model, WorkspaceTpl<Scalar>& ws, const VectorX<Scalar>& x,
+                 VectorX<Scalar>* xDot);
+
+// Mass and first moment about B (B components) of every body; the center of mass is r/m.
+template <typename Scalar>
+gen::FirstMoment<Scalar> firstMoment(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x);
+
+// Gravity acceleration of the system center of mass (N components), zero when gravity is off.
+// Throws std::domain_error when the center of mass is at the central body.
+template <typename Scalar>
+Eigen::Matrix<Scalar, 3, 1> gravity_N(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
+                                      const Eigen::Matrix<Scalar, 3, 3>& dcm_BN);
+
+// xDot from the state and its accelerations (StateLayout order, rDDot_BN_N first): the MRP and
+// coordinate kinematics. Shared by every solver.
+template <typename Scalar>
+void stateDerivative(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
+                     const VectorX<Scalar>& acc, VectorX<Scalar>* xDot);
+
+namespace detail {
+// acc's first three entries: the gravity-free rDDot_BN_B in, rDDot_BN_N with gravity out.
+template <typename Scalar>
+void toInertialHubAcceleration(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
+                               VectorX<Scalar>* acc);
+}  // namespace detail
+
+// Calls f(store, i, q, qDot) for every body (the hub first), with its coordinates and rates read
+// from the state vector x.
+template <typename Scalar, class F>
+void forEachBodyState(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x, F&& f) {
+  model.forEachStore([&](const auto& s) {
+    using Type = typename std::decay_t<decltype(s)>::Type;
+    constexpr int N = Type::kNumCoords;
+    for (std::size_t i = 0; i < s.params.size(); ++i) {
+      const Eigen::Index offset = model.layout().coordinates(std::decay_t<decltype(s)>::kBlock, i);
+      const typename Type::Coords q = x.template segment<N>(offset);
+      const typename Type::Coords qDot = x.template segment<N>(offset + N);
+      f(s, i, q, qDot);
+    }
+  });
+}
+
+}  // namespace backsub
+
+#include <backsub/detail/dynamics_impl.h>
+
+namespace backsub {
+extern template struct WorkspaceTpl<double>;
+extern template struct WorkspaceTpl<float>;
+extern template void accelerations(const ModelTpl<double>&, WorkspaceTpl<double>&, const VectorX<double>&);
+extern template void accelerations(const ModelTpl<float>&, WorkspaceTpl<float>&, const VectorX<float>&);
+extern template void derivatives(const ModelTpl<double>&, WorkspaceTpl<double>&, const VectorX<double>&,
+                                 VectorX<double>*);
+extern template void derivatives(const ModelTpl<float>&, WorkspaceTpl<float>&, const VectorX<float>&,
+                                 VectorX<float>*);
+}  // namespace backsub

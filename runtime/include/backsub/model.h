@@ -1,0 +1,207 @@
+#pragma once
+// The system model: the hub and every effector's parameters and precomputed constants, external
+// loads, gravity and the state layout. Built once (add effectors, set loads), then shared
+// read-only: every evaluation takes a `const Model&` and a workspace of its caller's own
+// (dynamics.h), so one model serves any number of threads.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <string>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <backsub/generated/registry.h>
+#include <backsub/param_rules.h>
+#include <backsub/state_layout.h>
+
+namespace backsub {
+
+template <typename Scalar>
+using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using HubParams = gen::Hub<double>::Params;
+
+namespace detail {
+template <typename List>
+struct EffectorTypeLoop;
+template <template <typename> class... Ts>
+struct EffectorTypeLoop<gen::EffectorTypeList<Ts...>> {
+  template <class F>
+  static void apply(F& f) {
+    (f(EffectorTag<Ts>{}), ...);
+  }
+};
+
+// The parameters and constants of every body of one generated type (the hub's store has one).
+template <typename Scalar, template <typename> class T>
+struct TypeStore {
+  using Type = T<Scalar>;
+  static constexpr int kN = Type::kNumCoords;
+  static constexpr int kBlock = blockOf<T>();  // in StateLayout::blocks()
+  std::vector<typename Type::Params> params;
+  std::vector<typename Type::Constants> constants;  // Type::precompute(params[i])
+};
+
+template <typename Scalar, typename List>
+struct StoreTuple;
+template <typename Scalar, template <typename> class... Ts>
+struct StoreTuple<Scalar, gen::EffectorTypeList<Ts...>> {
+  using type = std::tuple<TypeStore<Scalar, gen::Hub>, TypeStore<Scalar, Ts>...>;
+};
+
+// Every parameter value of `from`, in visitParams order, written into `to` as another scalar type.
+template <template <typename> class T, typename To>
+typename T<To>::Params castParams(const typename T<double>::Params& from) {
+  std::vector<double> flat;
+  T<double>::visitParams(from, [&](const char*, gen::ParamRule, const auto& v) {
+    if constexpr (std::is_arithmetic_v<std::decay_t<decltype(v)>>) {
+      flat.push_back(v);
+    } else {
+      for (Eigen::Index i = 0; i < v.size(); ++i) flat.push_back(v.data()[i]);
+    }
+  });
+  typename T<To>::Params to;
+  std::size_t next = 0;
+  T<To>::visitParams(to, [&](const char*, gen::ParamRule, auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, To>) {
+      v = To(flat[next++]);
+    } else {
+      for (Eigen::Index i = 0; i < v.size(); ++i) v.data()[i] = To(flat[next++]);
+    }
+  });
+  return to;
+}
+}  // namespace detail
+
+// Calls f(EffectorTag<T>{}) for every generated effector type T, in gen::EffectorTypes order.
+template <class F>
+void forEachEffectorType(F&& f) {
+  detail::EffectorTypeLoop<gen::EffectorTypes>::apply(f);
+}
+
+// Built in double with validated parameters; ModelTpl<double>::cast<S>() gives the same model in
+// another scalar type (float, an automatic-differentiation scalar) for the derivative path.
+template <typename Scalar>
+class ModelTpl {
+ public:
+  using Stores = typename detail::StoreTuple<Scalar, gen::EffectorTypes>::type;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+
+  // Throws InputError ("hub.<field>: ...") when a parameter breaks its gen::ParamRule.
+  explicit ModelTpl(const typename gen::Hub<Scalar>::Params& hub) {
+    if constexpr (std::is_same_v<Scalar, double>) validateParams<gen::Hub<double>>(hub, "hub");
+    addToStore<gen::Hub>(hub);
+  }
+
+  // Adds an effector of generated type T (e.g. gen::HingedRigidBody); returns its index in its
+  // type. Throws InputError ("<kListName>[i].<field>: ...") when a parameter breaks its rule.
+  // Constant time: the layout keeps one block per type, not one entry per effector.
+  template <template <typename> class T>
+  std::size_t add(const typename T<Scalar>::Params& params) {
+    const std::size_t index = store<T>().params.size();
+    if constexpr (std::is_same_v<Scalar, double>) {
+      validateParams<T<double>>(params, std::string(T<double>::kListName) + "[" +
+                                            std::to_string(index) + "]");
+    }
+    addToStore<T>(params);
+    layout_.template append<T>();
+    return index;
+  }
+  template <template <typename> class T>
+  std::size_t add(EffectorTag<T>, const typename T<Scalar>::Params& params) {
+    return add<T>(params);
+  }
+
+  // Constant force through B and torque about B, B components.
+  void setExternalLoads(const Vector3& force_B, const Vector3& torque_B) {
+    if constexpr (std::is_same_v<Scalar, double>) {
+      checkParamRule("external.force_B", gen::ParamRule::kAny, force_B);
+      checkParamRule("external.torque_B", gen::ParamRule::kAny, torque_B);
+    }
+    force_B_ = force_B;
+    torque_B_ = torque_B;
+  }
+  // Point mass at N evaluated at the system center of mass; 0 = off.
+  void setGravity(const Scalar& mu) {
+    if constexpr (std::is_same_v<Scalar, double>) {
+      checkParamRule("gravity.mu", gen::ParamRule::kNonNegative, mu);
+    }
+    mu_ = mu;
+  }
+
+  const StateLayout& layout() const { return layout_; }
+  const typename gen::Hub<Scalar>::Params& hub() const { return store<gen::Hub>().params[0]; }
+  const Vector3& externalForce_B() const { return force_B_; }
+  const Vector3& externalTorque_B() const { return torque_B_; }
+  const Scalar& gravityMu() const { return mu_; }
+
+  template <template <typename> class T>
+  const detail::TypeStore<Scalar, T>& store() const {
+    return std::get<detail::TypeStore<Scalar, T>>(stores_);
+  }
+  template <template <typename> class T>
+  const std::vector<typename T<Scalar>::Params>& effectors() const {
+    return store<T>().params;
+  }
+  template <template <typename> class T>
+  const std::vector<typename T<Scalar>::Params>& effectors(EffectorTag<T>) const {
+    return store<T>().params;
+  }
+
+  // Calls f(store) for every type's store, the hub's first, in state order.
+  template <class F>
+  void forEachStore(F&& f) const {
+    std::apply([&](const auto&... s) { (f(s), ...); }, stores_);
+  }
+
+  // The same model in scalar type To; constants are recomputed in To.
+  template <typename To>
+  ModelTpl<To> cast() const {
+    static_assert(std::is_same_v<Scalar, double>, "cast from the double model");
+    ModelTpl<To> out(detail::castParams<gen::Hub, To>(hub()));
+    forEachEffectorType([&](auto tag) {
+      for (const auto& p : effectors(tag)) {
+        out.template add<decltype(tag)::template Type>(
+            detail::castParams<decltype(tag)::template Type, To>(p));
+      }
+    });
+    out.setExternalLoads(force_B_.template cast<To>(), torque_B_.template cast<To>());
+    out.setGravity(To(mu_));
+    return out;
+  }
+
+ private:
+  template <template <typename> class T>
+  detail::TypeStore<Scalar, T>& store() {
+    return std::get<detail::TypeStore<Scalar, T>>(stores_);
+  }
+  template <template <typename> class T>
+  void addToStore(const typename T<Scalar>::Params& params) {
+    auto& s = store<T>();
+    s.params.push_back(params);
+    s.constants.emplace_back();
+    T<Scalar>::precompute(params, &s.constants.back());
+  }
+
+  Stores stores_;
+  StateLayout layout_;
+  Vector3 force_B_ = Vector3::Zero();
+  Vector3 torque_B_ = Vector3::Zero();
+  Scalar mu_ = Scalar(0);
+};
+
+using Model = ModelTpl<double>;
+
+// Calls f(tag, index, params, stateOffset) for every effector (not the hub), in state order.
+template <class F>
+void forEachEffector(const Model& model, F&& f) {
+  forEachEffectorType([&](auto tag) {
+    const auto& list = model.effectors(tag);
+    for (std::size_t i = 0; i < list.size(); ++i) f(tag, i, list[i], model.layout().coordinates(tag, i));
+  });
+}
+
+}  // namespace backsub

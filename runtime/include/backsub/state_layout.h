@@ -1,0 +1,160 @@
+#pragma once
+// Where everything lives in the flat state vector: the one place that computes an offset.
+//
+//   [kPosition, +3) r_BN_N, [kVelocity, +3) v_BN_N, [kAttitude, +3) sigma_BN,
+//   [kRate, +3) omega_BN_B, then one block per generated effector type in gen::EffectorTypes
+//   order; inside a block, effector by effector in the order they were added, its coordinates q
+//   (kNumCoords values) followed by their rates qDot.
+// The accelerations (and the generalized speeds) follow the same order: rDDot_BN_N (3),
+// omegaDot_BN_B (3), then every coordinate's second derivative.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <backsub/generated/registry.h>
+
+namespace backsub {
+
+// A generated effector type as a value, so that generic code (lambdas taking `auto tag`) can be
+// written once for every type: `using Params = typename decltype(tag)::Params;`.
+template <template <typename> class T>
+struct EffectorTag {
+  template <typename Scalar>
+  using Type = T<Scalar>;
+  using Effector = T<double>;
+  using Params = typename T<double>::Params;
+};
+
+namespace detail {
+template <template <typename> class T, typename List>
+struct TypeIndexIn;
+template <template <typename> class T, template <typename> class... Ts>
+struct TypeIndexIn<T, gen::EffectorTypeList<Ts...>> {
+  static constexpr int find() {
+    constexpr bool same[] = {std::is_same_v<T<double>, Ts<double>>...};
+    for (int i = 0; i < static_cast<int>(sizeof...(Ts)); ++i) {
+      if (same[i]) return i;
+    }
+    return -1;
+  }
+};
+// Block of type T: 0 for the hub, 1 + its position in gen::EffectorTypes for an effector.
+template <template <typename> class T>
+constexpr int blockOf() {
+  if constexpr (std::is_same_v<T<double>, gen::Hub<double>>) {
+    return 0;
+  } else {
+    constexpr int i = TypeIndexIn<T, gen::EffectorTypes>::find();
+    static_assert(i >= 0, "not a generated effector type");
+    return 1 + i;
+  }
+}
+}  // namespace detail
+
+// The hub's part of the state.
+struct HubState {
+  Eigen::Vector3d r_BN_N = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_BN_N = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma_BN = Eigen::Vector3d::Zero();
+  Eigen::Vector3d omega_BN_B = Eigen::Vector3d::Zero();
+};
+
+// One coordinate of one effector, for generic output code.
+struct CoordinateSlot {
+  const char* listName;   // the type's kListName, e.g. "hinged_rigid_bodies"
+  std::size_t index;      // effector index within its list
+  const char* name;       // kCoordNames entry, e.g. "theta"
+  Eigen::Index offset;    // state index of the coordinate
+  Eigen::Index rateOffset;  // state index of its rate (in xDot: of its second derivative)
+  Eigen::Index accelerationIndex;  // index of its second derivative among the accelerations
+};
+
+class StateLayout {
+ public:
+  static constexpr Eigen::Index kPosition = 0;  // r_BN_N
+  static constexpr Eigen::Index kVelocity = 3;  // v_BN_N
+  static constexpr Eigen::Index kAttitude = 6;  // sigma_BN
+  static constexpr Eigen::Index kRate = 9;      // omega_BN_B
+  static constexpr Eigen::Index kHubSize = 12;
+  static constexpr int kNumBlocks = 1 + gen::EffectorTypes::size;  // the hub's (empty) block first
+
+  // The effectors of one type: `count` effectors of `numCoords` coordinates each.
+  struct Block {
+    const char* listName = "";
+    const char* const* coordNames = nullptr;
+    int numCoords = 0;
+    std::size_t count = 0;
+    Eigen::Index state = kHubSize;  // state index of the first effector's first coordinate
+    Eigen::Index coordinate = 0;    // index of that coordinate among all coordinates
+  };
+
+  StateLayout();
+
+  Eigen::Index size() const { return kHubSize + 2 * numCoordinates_; }
+  Eigen::Index numCoordinates() const { return numCoordinates_; }
+  Eigen::Index numAccelerations() const { return 6 + numCoordinates_; }
+  const std::array<Block, kNumBlocks>& blocks() const { return blocks_; }
+
+  template <template <typename> class T>
+  const Block& block() const {
+    return blocks_[detail::blockOf<T>()];
+  }
+  // State index of effector `index` of type T's coordinates; its rates follow them.
+  template <template <typename> class T>
+  Eigen::Index coordinates(std::size_t index) const {
+    return coordinates(detail::blockOf<T>(), index);
+  }
+  Eigen::Index coordinates(int block, std::size_t index) const {
+    const Block& b = blocks_[static_cast<std::size_t>(block)];
+    return b.state + 2 * b.numCoords * static_cast<Eigen::Index>(index);
+  }
+  template <template <typename> class T>
+  Eigen::Index coordinates(EffectorTag<T>, std::size_t index) const {
+    return coordinates<T>(index);
+  }
+  template <template <typename> class T>
+  Eigen::Index rates(std::size_t index) const {
+    return coordinates<T>(index) + block<T>().numCoords;
+  }
+  // Index of that effector's first coordinate among all coordinates (acceleration 6 + this).
+  template <template <typename> class T>
+  Eigen::Index coordinateIndex(std::size_t index) const {
+    return coordinateIndex(detail::blockOf<T>(), index);
+  }
+  Eigen::Index coordinateIndex(int block, std::size_t index) const {
+    const Block& b = blocks_[static_cast<std::size_t>(block)];
+    return b.coordinate + b.numCoords * static_cast<Eigen::Index>(index);
+  }
+
+  // Every coordinate, in state order.
+  std::vector<CoordinateSlot> coordinateSlots() const;
+  // A name for every state entry: "r_BN_N_0" ... "omega_BN_B_2", then
+  // "<listName>_<index>_<coordinate>" and "<listName>_<index>_<coordinate>_dot".
+  std::vector<std::string> stateNames() const;
+  // The hub's entries: {"r_BN_N", kPosition}, ... in state order.
+  static const std::array<std::pair<const char*, Eigen::Index>, 4>& hubStates();
+
+  // A state of size() with the hub's entries from `hub` and every effector state zero.
+  Eigen::VectorXd pack(const HubState& hub) const;
+  // The hub's entries of x; throws std::invalid_argument when x does not have size() entries.
+  HubState unpackHub(const Eigen::VectorXd& x) const;
+
+  // One more effector of type T (used by ModelTpl::add).
+  template <template <typename> class T>
+  void append() {
+    ++blocks_[detail::blockOf<T>()].count;
+    renumber();
+  }
+
+ private:
+  void renumber();  // O(number of types)
+
+  std::array<Block, kNumBlocks> blocks_;
+  Eigen::Index numCoordinates_ = 0;
+};
+
+}  // namespace backsub

@@ -1,0 +1,79 @@
+#include <backsub/diagnostics.h>
+
+#include <backsub/dynamics.h>
+#include <backsub/mrp.h>
+
+namespace backsub {
+
+Diagnostics diagnostics(const Model& model, const Eigen::VectorXd& x) {
+  checkStateSize(model, x.size());
+  const Vec3 r_BN_N = x.segment<3>(StateLayout::kPosition);
+  const Vec3 v_BN_N = x.segment<3>(StateLayout::kVelocity);
+  const Mat3 dcm_BN = dcmFromMrp(x.segment<3>(StateLayout::kAttitude));
+  const Mat3 dcm_NB = dcm_BN.transpose();
+  const Vec3 omega_BN_B = x.segment<3>(StateLayout::kRate);
+  const Vec3 v_BN_B = dcm_BN * v_BN_N;
+
+  // Every body's mass properties (for C and its velocity relative to B).
+  double mass = 0;
+  Vec3 firstMoment_B = Vec3::Zero();
+  Vec3 firstMomentPrime_B = Vec3::Zero();
+  // Energy and momenta twice: with inertial velocities, and relative to C. The relative sums
+  // are taken directly rather than as differences of inertial ones, which would lose every
+  // digit of a 10 J spin to a 1e10 J orbit.
+  double kinetic = 0;
+  double potential = 0;
+  Vec3 P_B = Vec3::Zero();
+  Vec3 H_B = Vec3::Zero();  // about B, inertial velocities
+  forEachBodyState(model, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
+    using Type = typename std::decay_t<decltype(s)>::Type;
+    gen::MassProperties<double> props;
+    Type::massProperties(s.params[i], q, qDot, &props);
+    mass += props.mass;
+    firstMoment_B += props.firstMoment_B;
+    firstMomentPrime_B += props.firstMomentPrime_B;
+    gen::EnergyMomentum<double> em;
+    Type::energyMomentum(s.params[i], q, qDot, v_BN_B, omega_BN_B, &em);
+    kinetic += em.kineticEnergy;
+    potential += em.potentialEnergy;
+    P_B += em.linearMomentum_B;
+    H_B += em.angularMomentum_B;
+  });
+
+  const Vec3 c_B = firstMoment_B / mass;  // r_CB
+  const Vec3 cPrime_B = firstMomentPrime_B / mass;
+  // v_CN = v_BN + omega x c + c'; the hub translating with -(omega x c + c') makes C still.
+  const Vec3 v_BC_B = -(omega_BN_B.cross(c_B) + cPrime_B);
+
+  double kineticRelative = 0;
+  Vec3 P_rel_B = Vec3::Zero();
+  Vec3 H_rel_B = Vec3::Zero();  // about B, velocities relative to C
+  forEachBodyState(model, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
+    using Type = typename std::decay_t<decltype(s)>::Type;
+    gen::EnergyMomentum<double> em;
+    Type::energyMomentum(s.params[i], q, qDot, v_BC_B, omega_BN_B, &em);
+    kineticRelative += em.kineticEnergy;
+    P_rel_B += em.linearMomentum_B;
+    H_rel_B += em.angularMomentum_B;
+  });
+
+  Diagnostics d;
+  d.mass = mass;
+  d.r_CN_N = r_BN_N + dcm_NB * c_B;
+  d.v_CN_N = v_BN_N + dcm_NB * (omega_BN_B.cross(c_B) + cPrime_B);
+  d.linearMomentum_N = dcm_NB * P_B;
+  const double mu = model.gravityMu();
+  const double gravityPotential = mu != 0 ? -mu * mass / d.r_CN_N.norm() : 0.0;
+
+  d.totalEnergy = kinetic + potential + gravityPotential;
+  // H_N = sum (r_BN + r_iB) x m v_i + I w = r_BN x P + H_B.
+  d.angularMomentum_N = r_BN_N.cross(d.linearMomentum_N) + dcm_NB * H_B;
+  d.rotationalEnergy = kineticRelative + potential;
+  // About C: H_C = H_B - c x P (P_rel vanishes up to rounding; kept for exactness).
+  d.rotationalAngularMomentum_N = dcm_NB * (H_rel_B - c_B.cross(P_rel_B));
+  d.orbitalEnergy = 0.5 * mass * d.v_CN_N.squaredNorm() + gravityPotential;
+  d.orbitalAngularMomentum_N = d.r_CN_N.cross(mass * d.v_CN_N);
+  return d;
+}
+
+}  // namespace backsub

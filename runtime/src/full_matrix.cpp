@@ -1,0 +1,92 @@
+#include <backsub/full_matrix.h>
+
+#include <backsub/dynamics.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace backsub {
+namespace {
+
+// Writes every nonzero block of M and all of f; the effector-effector blocks are left untouched
+// (zero in a workspace).
+void assemble(const Model& model, const Eigen::VectorXd& x, Eigen::MatrixXd* M, Eigen::VectorXd* f) {
+  const Vec3 omega_BN_B = x.segment<3>(StateLayout::kRate);
+  M->topLeftCorner<6, 6>().setConstant(-0.0);  // the exact additive identity (dynamics_impl.h)
+  f->head<3>() = model.externalForce_B();
+  f->segment<3>(3) = model.externalTorque_B();
+  forEachBodyState(model, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
+    using Type = typename std::decay_t<decltype(s)>::Type;
+    constexpr int N = Type::kNumCoords;
+    gen::KaneTerms<double, N> terms;
+    Type::kaneTerms(s.params[i], s.constants[i], q, qDot, omega_BN_B, &terms);
+    M->template topLeftCorner<6, 6>() += terms.M_hh;
+    f->template head<6>() += terms.f_h;
+    if constexpr (N > 0) {
+      const Eigen::Index row = 6 + model.layout().coordinateIndex(s.kBlock, i);
+      M->template block<N, 6>(row, 0) = terms.M_qh;
+      M->template block<6, N>(0, row) = terms.M_qh.transpose();
+      M->template block<N, N>(row, row) = terms.M_qq;
+      f->template segment<N>(row) = terms.f_q;
+    }
+  });
+}
+
+}  // namespace
+
+FullMatrixWorkspace::FullMatrixWorkspace(const Model& model)
+    : M(Eigen::MatrixXd::Zero(model.layout().numAccelerations(), model.layout().numAccelerations())),
+      f(Eigen::VectorXd::Zero(model.layout().numAccelerations())),
+      acc(Eigen::VectorXd::Zero(model.layout().numAccelerations())),
+      // Constructing with the size preallocates each decomposition's storage.
+      householderQR(M.rows(), M.cols()),
+      colPivQR(M.rows(), M.cols()),
+      lu(M.rows()),
+      ldlt(M.rows()) {}
+
+void massMatrix(const Model& model, const Eigen::VectorXd& x, Eigen::MatrixXd* M, Eigen::VectorXd* f) {
+  checkStateSize(model, x.size());
+  const Eigen::Index n = model.layout().numAccelerations();
+  M->setZero(n, n);
+  f->setZero(n);
+  assemble(model, x, M, f);
+}
+
+void fullMatrixAccelerations(const Model& model, FullMatrixWorkspace& ws, DenseSolver solver,
+                             const Eigen::VectorXd& x) {
+  checkStateSize(model, x.size());
+  if (ws.M.rows() != model.layout().numAccelerations()) {
+    throw std::invalid_argument("full-matrix workspace was sized for another model (" +
+                                std::to_string(ws.M.rows()) + " accelerations, the model has " +
+                                std::to_string(model.layout().numAccelerations()) + ")");
+  }
+  assemble(model, x, &ws.M, &ws.f);
+  switch (solver) {
+    case DenseSolver::kHouseholderQR:
+      ws.householderQR.compute(ws.M);
+      ws.acc = ws.householderQR.solve(ws.f);
+      break;
+    case DenseSolver::kColPivHouseholderQR:
+      ws.colPivQR.compute(ws.M);
+      ws.acc = ws.colPivQR.solve(ws.f);
+      break;
+    case DenseSolver::kPartialPivLU:
+      ws.lu.compute(ws.M);
+      ws.acc = ws.lu.solve(ws.f);
+      break;
+    case DenseSolver::kLDLT:
+      ws.ldlt.compute(ws.M);
+      if (ws.ldlt.info() != Eigen::Success) throw std::runtime_error("ldlt: mass matrix factorization failed");
+      ws.acc = ws.ldlt.solve(ws.f);
+      break;
+  }
+  detail::toInertialHubAcceleration(model, x, &ws.acc);
+}
+
+void fullMatrixDerivatives(const Model& model, FullMatrixWorkspace& ws, DenseSolver solver,
+                           const Eigen::VectorXd& x, Eigen::VectorXd* xDot) {
+  fullMatrixAccelerations(model, ws, solver, x);
+  stateDerivative(model, x, ws.acc, xDot);
+}
+
+}  // namespace backsub

@@ -1,0 +1,99 @@
+#include <backsub/state_layout.h>
+
+#include <stdexcept>
+
+namespace backsub {
+namespace {
+
+template <template <typename> class T>
+StateLayout::Block blockFor() {
+  StateLayout::Block b;
+  b.listName = T<double>::kListName;
+  b.coordNames = T<double>::kCoordNames.data();
+  b.numCoords = T<double>::kNumCoords;
+  return b;
+}
+
+template <typename List>
+struct AllBlocks;
+template <template <typename> class... Ts>
+struct AllBlocks<gen::EffectorTypeList<Ts...>> {
+  static std::array<StateLayout::Block, StateLayout::kNumBlocks> make() {
+    return {blockFor<gen::Hub>(), blockFor<Ts>()...};
+  }
+};
+
+}  // namespace
+
+StateLayout::StateLayout() : blocks_(AllBlocks<gen::EffectorTypes>::make()) {
+  blocks_[0].count = 1;  // the hub: no coordinates of its own
+  renumber();
+}
+
+void StateLayout::renumber() {
+  numCoordinates_ = 0;
+  for (Block& b : blocks_) {
+    b.coordinate = numCoordinates_;
+    b.state = kHubSize + 2 * numCoordinates_;
+    numCoordinates_ += b.numCoords * static_cast<Eigen::Index>(b.count);
+  }
+}
+
+const std::array<std::pair<const char*, Eigen::Index>, 4>& StateLayout::hubStates() {
+  static const std::array<std::pair<const char*, Eigen::Index>, 4> states{
+      {{"r_BN_N", kPosition}, {"v_BN_N", kVelocity}, {"sigma_BN", kAttitude}, {"omega_BN_B", kRate}}};
+  return states;
+}
+
+Eigen::VectorXd StateLayout::pack(const HubState& hub) const {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(size());
+  x.segment<3>(kPosition) = hub.r_BN_N;
+  x.segment<3>(kVelocity) = hub.v_BN_N;
+  x.segment<3>(kAttitude) = hub.sigma_BN;
+  x.segment<3>(kRate) = hub.omega_BN_B;
+  return x;
+}
+
+HubState StateLayout::unpackHub(const Eigen::VectorXd& x) const {
+  if (x.size() != size()) {
+    throw std::invalid_argument("state vector has " + std::to_string(x.size()) +
+                                " elements, expected " + std::to_string(size()));
+  }
+  HubState hub;
+  hub.r_BN_N = x.segment<3>(kPosition);
+  hub.v_BN_N = x.segment<3>(kVelocity);
+  hub.sigma_BN = x.segment<3>(kAttitude);
+  hub.omega_BN_B = x.segment<3>(kRate);
+  return hub;
+}
+
+std::vector<CoordinateSlot> StateLayout::coordinateSlots() const {
+  std::vector<CoordinateSlot> out;
+  out.reserve(static_cast<std::size_t>(numCoordinates_));
+  for (const Block& b : blocks_) {
+    for (std::size_t i = 0; i < b.count; ++i) {
+      for (int c = 0; c < b.numCoords; ++c) {
+        const Eigen::Index offset = b.state + 2 * b.numCoords * static_cast<Eigen::Index>(i) + c;
+        const Eigen::Index coordinate = b.coordinate + b.numCoords * static_cast<Eigen::Index>(i) + c;
+        out.push_back(CoordinateSlot{b.listName, i, b.coordNames[c], offset, offset + b.numCoords,
+                                     6 + coordinate});
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> StateLayout::stateNames() const {
+  std::vector<std::string> names(static_cast<std::size_t>(size()));
+  for (const auto& [name, offset] : hubStates()) {
+    for (int i = 0; i < 3; ++i) names[static_cast<std::size_t>(offset + i)] = std::string(name) + "_" + std::to_string(i);
+  }
+  for (const CoordinateSlot& slot : coordinateSlots()) {
+    const std::string prefix = std::string(slot.listName) + "_" + std::to_string(slot.index) + "_" + slot.name;
+    names[static_cast<std::size_t>(slot.offset)] = prefix;
+    names[static_cast<std::size_t>(slot.rateOffset)] = prefix + "_dot";
+  }
+  return names;
+}
+
+}  // namespace backsub
