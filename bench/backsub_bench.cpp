@@ -63,7 +63,7 @@ Eigen::VectorXd makeState(const backsub::Model& sc, std::mt19937_64& rng) {
   hub.sigma_BN = Eigen::Vector3d(0.1, -0.2, 0.3);
   hub.omega_BN_B = Eigen::Vector3d(0.05, -0.03, 0.08);
   Eigen::VectorXd x = sc.layout().pack(hub);
-  for (Eigen::Index i = 12; i < x.size(); ++i) x[i] = 0.05 * u(rng);
+  for (Eigen::Index i = backsub::StateLayout::kHubSize; i < x.size(); ++i) x[i] = 0.05 * u(rng);
   return x;
 }
 

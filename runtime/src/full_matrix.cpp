@@ -12,18 +12,19 @@ namespace {
 // (zero in a workspace).
 void assemble(const Model& model, const Eigen::VectorXd& x, Eigen::MatrixXd* M, Eigen::VectorXd* f) {
   const Vec3 omega_BN_B = x.segment<3>(StateLayout::kRate);
-  M->topLeftCorner<6, 6>().setConstant(-0.0);  // the exact additive identity (dynamics_impl.h)
-  f->head<3>() = model.externalForce_B();
-  f->segment<3>(3) = model.externalTorque_B();
+  constexpr Eigen::Index kHub = StateLayout::kHubAccelerations;
+  M->topLeftCorner<kHub, kHub>().setConstant(-0.0);  // the exact additive identity (dynamics_impl.h)
+  f->segment<3>(StateLayout::kLinearAcceleration) = model.externalForce_B();
+  f->segment<3>(StateLayout::kAngularAcceleration) = model.externalTorque_B();
   forEachBodyState(model, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
     using Type = typename std::decay_t<decltype(s)>::Type;
     constexpr int N = Type::kNumCoords;
     gen::KaneTerms<double, N> terms;
     Type::kaneTerms(s.params[i], s.constants[i], q, qDot, omega_BN_B, &terms);
-    M->template topLeftCorner<6, 6>() += terms.M_hh;
-    f->template head<6>() += terms.f_h;
+    M->template topLeftCorner<kHub, kHub>() += terms.M_hh;
+    f->template head<kHub>() += terms.f_h;
     if constexpr (N > 0) {
-      const Eigen::Index row = 6 + model.layout().coordinateIndex(s.kBlock, i);
+      const Eigen::Index row = model.layout().accelerationIndex(s.kBlock, i);
       M->template block<N, 6>(row, 0) = terms.M_qh;
       M->template block<6, N>(0, row) = terms.M_qh.transpose();
       M->template block<N, N>(row, row) = terms.M_qq;

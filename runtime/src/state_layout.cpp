@@ -76,7 +76,7 @@ std::vector<CoordinateSlot> StateLayout::coordinateSlots() const {
         const Eigen::Index offset = b.state + 2 * b.numCoords * static_cast<Eigen::Index>(i) + c;
         const Eigen::Index coordinate = b.coordinate + b.numCoords * static_cast<Eigen::Index>(i) + c;
         out.push_back(CoordinateSlot{b.listName, i, b.coordNames[c], offset, offset + b.numCoords,
-                                     6 + coordinate});
+                                     kHubAccelerations + coordinate});
       }
     }
   }

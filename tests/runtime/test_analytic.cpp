@@ -47,7 +47,7 @@ TEST(TorqueFreeHub, AxisymmetricPrecessionMatchesClosedForm) {
               const double c = std::cos(lambda * t), sn = std::sin(lambda * t);
               const Vec3 expected(s.omega_BN_B(0) * c - s.omega_BN_B(1) * sn,
                                   s.omega_BN_B(0) * sn + s.omega_BN_B(1) * c, s.omega_BN_B(2));
-              worstRate = std::max(worstRate, (y.segment<3>(9) - expected).norm() / expected.norm());
+              worstRate = std::max(worstRate, (y.segment<3>(StateLayout::kRate) - expected).norm() / expected.norm());
               const Diagnostics d = diagnostics(sc, y);
               worstMomentum = std::max(worstMomentum, (d.angularMomentum_N - d0.angularMomentum_N).norm() /
                                                           d0.angularMomentum_N.norm());
@@ -72,7 +72,7 @@ TEST(TorqueFreeHub, PrincipalAxisSpinKeepsItsRate) {
   Eigen::VectorXd x = sc.layout().pack(s);
   IntegratorSettings settings;
   integrate(sc, Method::kBackSubstitution, settings, 10.0, 1000, &x, nullptr);
-  EXPECT_LT((x.segment<3>(9) - s.omega_BN_B).norm(), 1e-12);
+  EXPECT_LT((x.segment<3>(StateLayout::kRate) - s.omega_BN_B).norm(), 1e-12);
 }
 
 using analytic_support::measuredFrequency;

@@ -260,7 +260,7 @@ TEST(ReactionWheel, SpinUpFromRestKeepsZeroAngularMomentum) {
   settings.dt = 0.01;
   integrate(sc, Method::kBackSubstitution, settings, 30.0, 10, &x, [&](double t, const Eigen::VectorXd& y) {
     if (t == 0) return true;
-    const Vec3 omega = y.segment<3>(9);
+    const Vec3 omega = y.segment<3>(StateLayout::kRate);
     worstRate = std::max({worstRate, (omega - f.omegaDot_B * t).norm() / (f.omegaDot_B.norm() * t),
                           std::abs(y(at + 1) / (f.thetaDDot * t) - 1)});
     const Diagnostics d = diagnostics(sc, y);
@@ -298,7 +298,7 @@ TEST(ReactionWheel, GeneralMountSpinUpKeepsZeroAngularMomentum) {
   });
   std::cout << "reaction wheel spin-up (general mount): |H_C| / (|tau| t) " << worst << "\n";
   EXPECT_LT(worst, 1e-10);
-  EXPECT_GT(x.segment<3>(9).norm(), 1e-3) << "the hub did spin up";
+  EXPECT_GT(x.segment<3>(StateLayout::kRate).norm(), 1e-3) << "the hub did spin up";
 }
 
 TEST(MotorPower, SpinningBodyEnergyRateIsTauTimesRelativeRate) {

@@ -133,16 +133,16 @@ TEST(Layout, DerivativeKinematicsAndPacking) {
   Model sc = randomSpacecraft(rng, countsOfEach(3));
   const Eigen::VectorXd x = randomState(sc, rng);
   const HubState hub = sc.layout().unpackHub(x);
-  EXPECT_EQ(sc.layout().pack(hub).head<12>(), x.head<12>());
+  EXPECT_EQ(sc.layout().pack(hub).head<StateLayout::kHubSize>(), x.head<StateLayout::kHubSize>());
   Eigen::VectorXd xDot;
   Evaluator(sc).derivatives(x, &xDot);
   ASSERT_EQ(static_cast<std::size_t>(xDot.size()), static_cast<std::size_t>(sc.layout().size()));
   EXPECT_EQ(xDot.head<3>(), hub.v_BN_N);
-  EXPECT_EQ(xDot.segment<3>(6), mrpRate(hub.sigma_BN, hub.omega_BN_B));
+  EXPECT_EQ(xDot.segment<3>(StateLayout::kAttitude), mrpRate(hub.sigma_BN, hub.omega_BN_B));
   Eigen::VectorXd acc;
   acc = Evaluator(sc, Method::kBackSubstitution).accelerations(x);
-  EXPECT_EQ(xDot.segment<3>(3), acc.head<3>());
-  EXPECT_EQ(xDot.segment<3>(9), acc.segment<3>(3));
+  EXPECT_EQ(xDot.segment<3>(StateLayout::kVelocity), acc.head<3>());
+  EXPECT_EQ(xDot.segment<3>(StateLayout::kRate), acc.segment<3>(3));
   std::size_t coordinate = 0;
   forEachEffector(sc, [&](auto tag, std::size_t, const auto&, std::size_t offset) {
     constexpr int n = decltype(tag)::Effector::kNumCoords;

@@ -87,8 +87,8 @@ TEST_P(Conservation, InOrbitOrbitalAndRotationalQuantities) {
   Eigen::VectorXd x = plausibleState(sc, 22);
   const Vec3 r_BN_N(7000e3, 300e3, -200e3);
   const Vec3 normal = Vec3(0.1, 0.2, 1.0).normalized();
-  x.segment<3>(0) = r_BN_N;
-  x.segment<3>(3) = std::sqrt(kMuEarth / r_BN_N.norm()) * 1.01 * normal.cross(r_BN_N).normalized();
+  x.segment<3>(StateLayout::kPosition) = r_BN_N;
+  x.segment<3>(StateLayout::kVelocity) = std::sqrt(kMuEarth / r_BN_N.norm()) * 1.01 * normal.cross(r_BN_N).normalized();
   const Drifts d = simulate(sc, x, 10.0);
   report(GetParam().name + " orbit", d);
   EXPECT_LT(d.energy, 1e-10);
@@ -137,20 +137,20 @@ TEST_P(Balance, MomentumAndEnergyRatesMatchTheLoads) {
     sc.setExternalLoads(force_B, torque_B);
     if (trial % 2 == 1) sc.setGravity(5e3);  // strong and curved: |r| ~ 20 m
     Eigen::VectorXd x = randomState(sc, rng);
-    if (trial % 2 == 1) x.head<3>() += Vec3(20, -10, 15);
+    if (trial % 2 == 1) x.segment<3>(StateLayout::kPosition) += Vec3(20, -10, 15);
     Eigen::VectorXd xDot;
     Evaluator(sc).derivatives(x, &xDot);
 
     const Diagnostics d = diagnostics(sc, x);
-    const Mat3 dcm_NB = dcmFromMrp(x.segment<3>(6)).transpose();
+    const Mat3 dcm_NB = dcmFromMrp(x.segment<3>(StateLayout::kAttitude)).transpose();
     const Vec3 force_N = dcm_NB * force_B;
     const double r = d.r_CN_N.norm();
     const Vec3 weight_N = sc.gravityMu() == 0 ? Vec3::Zero()
                                               : Vec3(-sc.gravityMu() * d.mass / (r * r * r) * d.r_CN_N);
     const Vec3 expectedPDot = force_N + weight_N;
-    const Vec3 expectedHDot = x.head<3>().cross(force_N) + dcm_NB * torque_B;
+    const Vec3 expectedHDot = x.segment<3>(StateLayout::kPosition).cross(force_N) + dcm_NB * torque_B;
     const double expectedEDot =
-        force_N.dot(x.segment<3>(3)) + torque_B.dot(x.segment<3>(9));
+        force_N.dot(x.segment<3>(StateLayout::kVelocity)) + torque_B.dot(x.segment<3>(StateLayout::kRate));
 
     const double h = 1e-4;
     const Vec3 pDot = rateAlongFlow(x, xDot, h, [&](const Eigen::VectorXd& y) -> Vec3 {
@@ -177,8 +177,8 @@ TEST(Diagnostics, OrbitalPlusRotationalIsTotal) {
   Model sc = randomSpacecraft(rng, countsOfEach(4));
   sc.setGravity(kMuEarth);
   Eigen::VectorXd x = randomState(sc, rng);
-  x.head<3>() = Vec3(-4000e3, 5000e3, 1000e3);
-  x.segment<3>(3) = Vec3(5000, 4000, 1000);
+  x.segment<3>(StateLayout::kPosition) = Vec3(-4000e3, 5000e3, 1000e3);
+  x.segment<3>(StateLayout::kVelocity) = Vec3(5000, 4000, 1000);
   const Diagnostics d = diagnostics(sc, x);
   EXPECT_NEAR(d.orbitalEnergy + d.rotationalEnergy, d.totalEnergy, 1e-12 * std::abs(d.totalEnergy));
   EXPECT_LT((d.orbitalAngularMomentum_N + d.rotationalAngularMomentum_N - d.angularMomentum_N).norm(),

@@ -66,7 +66,7 @@ TEST_P(Equivalence, DerivativesAgreeAcrossMethods) {
     sc.setGravity(3.986004415e14);
     sc.setExternalLoads(uniformVector(rng, 5.0), uniformVector(rng, 5.0));
     Eigen::VectorXd x = randomState(sc, rng);
-    x.head<3>() = Vec3(7.0e6, -1.0e6, 2.0e5);
+    x.segment<3>(StateLayout::kPosition) = Vec3(7.0e6, -1.0e6, 2.0e5);
     Eigen::VectorXd reference;
     Evaluator(sc).derivatives(x, &reference);
     for (const Method method : kFullMatrixMethods) {
@@ -130,11 +130,11 @@ TEST_P(MassMatrix, IsTheHessianOfKineticEnergy) {
       constexpr int nq = decltype(tag)::Effector::kNumCoords;
       for (int j = 0; j < nq; ++j) rateIndex.push_back(static_cast<Eigen::Index>(offset) + nq + j);
     });
-    const Mat3 dcm_NB = dcmFromMrp(x.segment<3>(6)).transpose();
+    const Mat3 dcm_NB = dcmFromMrp(x.segment<3>(StateLayout::kAttitude)).transpose();
     auto energyAt = [&](const Eigen::VectorXd& u) {
       Eigen::VectorXd y = x;
-      y.segment<3>(3) = dcm_NB * u.head<3>();
-      y.segment<3>(9) = u.segment<3>(3);
+      y.segment<3>(StateLayout::kVelocity) = dcm_NB * u.head<3>();
+      y.segment<3>(StateLayout::kRate) = u.segment<3>(3);
       for (Eigen::Index k = 0; k < n - 6; ++k) y(rateIndex[static_cast<std::size_t>(k)]) = u(6 + k);
       return diagnostics(sc, y).totalEnergy;
     };

@@ -39,8 +39,8 @@ TEST(RK4, OutputsEveryNthStepAndAtTheEnd) {
   const IntegrationStats stats = integrate(sc, Method::kBackSubstitution, settings, 1.05, 3, &x,
                                            [&](double t, const Eigen::VectorXd& y) {
                                              times.push_back(t);
-                                             const Vec3 r = x0.head<3>() + t * x0.segment<3>(3);
-                                             EXPECT_LT((y.head<3>() - r).norm(), 1e-12);
+                                             const Vec3 r = x0.segment<3>(StateLayout::kPosition) + t * x0.segment<3>(StateLayout::kVelocity);
+                                             EXPECT_LT((y.segment<3>(StateLayout::kPosition) - r).norm(), 1e-12);
                                              return true;
                                            });
   // 11 steps (the last one 0.05 s): outputs at 0, steps 3, 6, 9 and the final step.
@@ -96,7 +96,7 @@ TEST(RKF45, LandsExactlyOnEveryOutputTime) {
   std::vector<double> times;
   integrate(sc, Method::kBackSubstitution, settings, 2.1, 7, &x, [&](double t, const Eigen::VectorXd& y) {
     times.push_back(t);
-    EXPECT_LT((y.head<3>() - x0.head<3>() - t * x0.segment<3>(3)).norm(), 1e-12) << "t = " << t;
+    EXPECT_LT((y.segment<3>(StateLayout::kPosition) - x0.segment<3>(StateLayout::kPosition) - t * x0.segment<3>(StateLayout::kVelocity)).norm(), 1e-12) << "t = " << t;
     return true;
   });
   ASSERT_EQ(times.size(), 10u);  // 0, 0.25, ..., 2.0, 2.1

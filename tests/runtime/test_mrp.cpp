@@ -50,17 +50,17 @@ TEST(Mrp, ShadowSetSwitchOnlyBeyondUnitNorm) {
     Eigen::VectorXd x = randomState(sc, rng);
     const double norm = uniform(rng, 0.0, 3.0);
     const Vec3 sigma = randomUnitVector(rng) * norm;
-    x.segment<3>(6) = sigma;
+    x.segment<3>(StateLayout::kAttitude) = sigma;
     const Eigen::VectorXd before = x;
     switchMrpShadowSet(&x);
     EXPECT_EQ(x.head<6>(), before.head<6>());
     EXPECT_EQ(x.tail(x.size() - 9), before.tail(x.size() - 9));
     if (norm <= 1.0) {
-      EXPECT_EQ(x.segment<3>(6), sigma);
+      EXPECT_EQ(x.segment<3>(StateLayout::kAttitude), sigma);
     } else {
-      EXPECT_LT((x.segment<3>(6) + sigma / sigma.squaredNorm()).norm(), 1e-15);
-      EXPECT_LE(x.segment<3>(6).norm(), 1.0);
-      EXPECT_LT((dcmFromMrp(x.segment<3>(6)) - dcmFromMrp(sigma)).norm(), 1e-14);
+      EXPECT_LT((x.segment<3>(StateLayout::kAttitude) + sigma / sigma.squaredNorm()).norm(), 1e-15);
+      EXPECT_LE(x.segment<3>(StateLayout::kAttitude).norm(), 1.0);
+      EXPECT_LT((dcmFromMrp(x.segment<3>(StateLayout::kAttitude)) - dcmFromMrp(sigma)).norm(), 1e-14);
     }
   }
 }
@@ -84,7 +84,7 @@ void checkSpinAcrossSwitch(const IntegratorSettings& settings, double tolerance)
   double worst = 0;
   integrate(sc, Method::kBackSubstitution, settings, 10.0, 1, &x,
             [&](double t, const Eigen::VectorXd& y) {
-              const Vec3 sigma = y.segment<3>(6);
+              const Vec3 sigma = y.segment<3>(StateLayout::kAttitude);
               EXPECT_LE(sigma.norm(), 1.0 + 1e-12) << "t = " << t;
               if (previousAlong > 0 && sigma.dot(e) < 0) ++switches;
               previousAlong = sigma.dot(e);

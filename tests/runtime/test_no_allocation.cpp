@@ -124,7 +124,7 @@ TEST(NoAllocation, MillionBackSubstitutionDerivativeCalls) {
   sc.setExternalLoads(Vec3(1, 2, 3), Vec3(0.1, 0.2, 0.3));
   sc.setGravity(3.986004415e14);
   Eigen::VectorXd x = plausibleState(sc, 4);
-  x.head<3>() = Vec3(7000e3, 0, 0);
+  x.segment<3>(StateLayout::kPosition) = Vec3(7000e3, 0, 0);
   Eigen::VectorXd xDot(x.size());
   double checksum = 0;
   Workspace ws(sc);
@@ -132,7 +132,7 @@ TEST(NoAllocation, MillionBackSubstitutionDerivativeCalls) {
   for (int i = 0; i < 1000000; ++i) {
     x(StateLayout::kRate) = 1e-3 * (i % 7);  // vary the input so nothing is hoisted out of the loop
     derivatives(sc, ws, x, &xDot);
-    checksum += xDot(15);
+    checksum += xDot(xDot.size() - 1);
   }
   EXPECT_EQ(now().newCalls - before.newCalls, 0);
   EXPECT_EQ(now().mallocCalls - before.mallocCalls, 0);

@@ -1,6 +1,6 @@
 #pragma once
 // The checks of the generated parameter rules (gen::ParamRule, SPEC section 4). This is the one
-// implementation: Spacecraft's constructor and add() and the scenario loader (validateScenario)
+// implementation: Model's constructor and add() and the scenario loader (validateScenario)
 // all use it, so a bad value gets the same message whether it comes from a file or from code.
 
 #include <Eigen/Core>

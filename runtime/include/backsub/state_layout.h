@@ -80,6 +80,10 @@ class StateLayout {
   static constexpr Eigen::Index kAttitude = 6;  // sigma_BN
   static constexpr Eigen::Index kRate = 9;      // omega_BN_B
   static constexpr Eigen::Index kHubSize = 12;
+  // The accelerations (the generalized speeds' order): the hub's, then every coordinate's.
+  static constexpr Eigen::Index kLinearAcceleration = 0;   // rDDot_BN (N; B inside M x = f)
+  static constexpr Eigen::Index kAngularAcceleration = 3;  // omegaDot_BN_B
+  static constexpr Eigen::Index kHubAccelerations = 6;
   static constexpr int kNumBlocks = 1 + gen::EffectorTypes::size;  // the hub's (empty) block first
 
   // The effectors of one type: `count` effectors of `numCoords` coordinates each.
@@ -96,7 +100,7 @@ class StateLayout {
 
   Eigen::Index size() const { return kHubSize + 2 * numCoordinates_; }
   Eigen::Index numCoordinates() const { return numCoordinates_; }
-  Eigen::Index numAccelerations() const { return 6 + numCoordinates_; }
+  Eigen::Index numAccelerations() const { return kHubAccelerations + numCoordinates_; }
   const std::array<Block, kNumBlocks>& blocks() const { return blocks_; }
 
   template <template <typename> class T>
@@ -120,7 +124,7 @@ class StateLayout {
   Eigen::Index rates(std::size_t index) const {
     return coordinates<T>(index) + block<T>().numCoords;
   }
-  // Index of that effector's first coordinate among all coordinates (acceleration 6 + this).
+  // Index of that effector's first coordinate among all coordinates.
   template <template <typename> class T>
   Eigen::Index coordinateIndex(std::size_t index) const {
     return coordinateIndex(detail::blockOf<T>(), index);
@@ -128,6 +132,15 @@ class StateLayout {
   Eigen::Index coordinateIndex(int block, std::size_t index) const {
     const Block& b = blocks_[static_cast<std::size_t>(block)];
     return b.coordinate + b.numCoords * static_cast<Eigen::Index>(index);
+  }
+
+  // Index of that effector's first coordinate's second derivative among the accelerations.
+  Eigen::Index accelerationIndex(int block, std::size_t index) const {
+    return kHubAccelerations + coordinateIndex(block, index);
+  }
+  template <template <typename> class T>
+  Eigen::Index accelerationIndex(std::size_t index) const {
+    return accelerationIndex(detail::blockOf<T>(), index);
   }
 
   // Every coordinate, in state order.

@@ -78,16 +78,17 @@ void accelerations(const ModelTpl<Scalar>& model, WorkspaceTpl<Scalar>& ws, cons
   const Vec3S omegaDot_BN_B = schur.inverse() * (vecRot - C * Ainv_vecTrans);
   const Vec3S rDDot_BN_B = Ainv_vecTrans - Ainv_B * omegaDot_BN_B;
 
-  Eigen::Matrix<Scalar, 6, 1> hubAcc;
+  Eigen::Matrix<Scalar, 6, 1> hubAcc;  // the order of BackSubTerms::ab's columns
   hubAcc.template head<3>() = rDDot_BN_B;
   hubAcc.template tail<3>() = omegaDot_BN_B;
-  ws.acc.template head<6>() = hubAcc;
+  ws.acc.template segment<3>(StateLayout::kLinearAcceleration) = rDDot_BN_B;
+  ws.acc.template segment<3>(StateLayout::kAngularAcceleration) = omegaDot_BN_B;
   model.forEachStore([&](const auto& s) {
     constexpr int N = std::decay_t<decltype(s)>::kN;
     if constexpr (N > 0) {
       const auto& terms = detail::termsOf(ws, s);
       for (std::size_t i = 0; i < s.params.size(); ++i) {
-        const Eigen::Index row = 6 + model.layout().coordinateIndex(s.kBlock, i);
+        const Eigen::Index row = model.layout().accelerationIndex(s.kBlock, i);
         ws.acc.template segment<N>(row).noalias() = terms[i].ab * hubAcc + terms[i].c;
       }
     }
@@ -108,16 +109,16 @@ void stateDerivative(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
   if (xDot->size() != x.size()) xDot->resize(x.size());
   const StateLayout& L = model.layout();
   xDot->template segment<3>(L.kPosition) = x.template segment<3>(L.kVelocity);
-  xDot->template segment<3>(L.kVelocity) = acc.template head<3>();
+  xDot->template segment<3>(L.kVelocity) = acc.template segment<3>(L.kLinearAcceleration);
   xDot->template segment<3>(L.kAttitude) =
       mrpRate(x.template segment<3>(L.kAttitude), x.template segment<3>(L.kRate));
-  xDot->template segment<3>(L.kRate) = acc.template segment<3>(3);
+  xDot->template segment<3>(L.kRate) = acc.template segment<3>(L.kAngularAcceleration);
   model.forEachStore([&](const auto& s) {
     constexpr int N = std::decay_t<decltype(s)>::kN;
     if constexpr (N > 0) {
       for (std::size_t i = 0; i < s.params.size(); ++i) {
         const Eigen::Index offset = L.coordinates(s.kBlock, i);
-        const Eigen::Index row = 6 + L.coordinateIndex(s.kBlock, i);
+        const Eigen::Index row = L.accelerationIndex(s.kBlock, i);
         xDot->template segment<N>(offset) = x.template segment<N>(offset + N);
         xDot->template segment<N>(offset + N) = acc.template segment<N>(row);
       }
@@ -160,11 +161,12 @@ template <typename Scalar>
 void toInertialHubAcceleration(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
                                VectorX<Scalar>* acc) {
   const Eigen::Matrix<Scalar, 3, 3> dcm_BN = dcmFromMrp(x.template segment<3>(StateLayout::kAttitude));
-  Eigen::Matrix<Scalar, 3, 1> rDDot_BN_N = dcm_BN.transpose() * acc->template head<3>();
+  Eigen::Matrix<Scalar, 3, 1> rDDot_BN_N =
+      dcm_BN.transpose() * acc->template segment<3>(StateLayout::kLinearAcceleration);
   // Every body sees the same g, so M x = f + M[:, 0:3] g_B: only rDDot shifts, and the
   // coordinates' accelerations (computed from the gravity-free rDDot) stay as they are.
   if (model.gravityMu() != Scalar(0)) rDDot_BN_N += gravity_N(model, x, dcm_BN);
-  acc->template head<3>() = rDDot_BN_N;
+  acc->template segment<3>(StateLayout::kLinearAcceleration) = rDDot_BN_N;
 }
 }  // namespace detail
 
