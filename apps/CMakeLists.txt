@@ -18,6 +18,7 @@ add_executable(backsub_cli
   json_text.cpp
   output_file.cpp
   progress.cpp
+  runnable.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp")
 target_include_directories(backsub_cli PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(backsub_cli PRIVATE backsub::backsub nlohmann_json::nlohmann_json)

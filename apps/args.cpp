@@ -1,3 +1,4 @@
+#include <set>
 #include <string_view>
 
 #include "cli.h"
@@ -72,6 +73,7 @@ Options parseArgs(const std::vector<std::string>& args) {
   options.command = spec->command;
 
   bool haveScenario = false;
+  std::set<std::string> seen;
   for (std::size_t i = 1; i < args.size(); ++i) {
     std::string arg = args[i];
     if (arg == "--help" || arg == "-h") {
@@ -105,6 +107,8 @@ Options parseArgs(const std::vector<std::string>& args) {
     if (!takesValue && !isFlag) {
       throw UsageError("unknown option '" + name + "' for '" + spec->command + "'" + kHint);
     }
+    // The last of two values silently winning hides a typo in a long command line.
+    if (!seen.insert(name).second) throw UsageError("option " + name + " given twice" + kHint);
     if (isFlag) {
       if (inlineValue) throw UsageError("option --json takes no value" + std::string(kHint));
       options.json = true;
@@ -115,6 +119,10 @@ Options parseArgs(const std::vector<std::string>& args) {
       value = args[++i];
     }
     if (value.empty()) throw UsageError("option " + name + " needs a non-empty value" + kHint);
+    if (value == "-" && name != "--method") {
+      // Standard output carries the summary; /dev/stdout is there for whoever wants both mixed.
+      throw UsageError("option " + name + " does not take '-' (name a file, or /dev/stdout)" + kHint);
+    }
     if (name == "--out") options.outPath = value;
     if (name == "--final") options.finalPath = value;
     if (name == "--method") options.method = parseMethod(value);

@@ -7,6 +7,7 @@
 #include "cli.h"
 #include "input.h"
 #include "json_text.h"
+#include "runnable.h"
 
 namespace backsub::cli {
 
@@ -34,14 +35,18 @@ int runDerivatives(const Options& o) {
         xDot(static_cast<Eigen::Index>(slot.rateOffset));
   }
   std::cout << toJsonText(out, NumberFormat::kSeventeenDigits);
-  std::cout.flush();
-  return std::cout ? 0 : 1;
+  return 0;
 }
 
 int runValidate(const Options& o) {
   const Input input = loadInput(o.scenarioPath);
-  // The Spacecraft checks its parameters too; building it proves the scenario is usable.
-  buildSpacecraft(input.scenario);
+  // The Spacecraft checks its parameters too; one derivative and the diagnostics show that the
+  // numbers fit in double precision.
+  const std::unique_ptr<Spacecraft> sc = buildSpacecraft(input.scenario);
+  requireRunnable(input.name, input.scenario, *sc);
+  if (const std::string warning = stepSizeWarning(input.scenario, *sc); !warning.empty()) {
+    std::cerr << "backsub: " << warning << std::endl;
+  }
   std::cout << "ok\n";
   return 0;
 }

@@ -1,7 +1,9 @@
 // Entry point: maps failures to SPEC's exit codes (2 bad input or usage, 1 anything else) and
 // prints them on one stderr line.
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -37,9 +39,19 @@ int run(const std::vector<std::string>& args) {
 
 }  // namespace
 
+// Output that did not reach stdout (a full disk, a closed pipe) is a failure, not a success.
+int checkStdout(int code) {
+  errno = 0;
+  std::cout.flush();
+  if (std::cout && std::fflush(stdout) == 0 && !std::ferror(stdout)) return code;
+  const int err = errno;
+  return fail(1, std::string("cannot write to standard output") +
+                     (err ? std::string(": ") + std::strerror(err) : ""));
+}
+
 int main(int argc, char** argv) {
   try {
-    return run(std::vector<std::string>(argv + 1, argv + argc));
+    return checkStdout(run(std::vector<std::string>(argv + 1, argv + argc)));
   } catch (const backsub::InputError& e) {
     return fail(2, e.what());
   } catch (const std::exception& e) {

@@ -1,8 +1,11 @@
 // `backsub simulate`: every input is checked before any output file exists; outputs are written
 // under temporary names and renamed only after the whole run succeeded.
 
+#include <signal.h>
+
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -23,29 +26,37 @@ using Clock = std::chrono::steady_clock;
 volatile std::sig_atomic_t gInterrupted = 0;
 extern "C" void onInterrupt(int) { gInterrupted = 1; }
 
-// Ctrl-C stops the integration at the next output so that the temporary files are removed.
+// SIGINT or SIGTERM stops the integration after the current step, so that the temporary files
+// are removed and earlier outputs stay as they were. The handler is reset when it runs: a second
+// signal takes the default action at once, for a run that does not stop quickly enough.
 class InterruptGuard {
  public:
   InterruptGuard() {
     gInterrupted = 0;
-    previousInt_ = std::signal(SIGINT, onInterrupt);
-    previousTerm_ = std::signal(SIGTERM, onInterrupt);
+    struct sigaction action {};
+    action.sa_handler = onInterrupt;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &action, &previousInt_);
+    sigaction(SIGTERM, &action, &previousTerm_);
   }
   ~InterruptGuard() {
-    std::signal(SIGINT, previousInt_);
-    std::signal(SIGTERM, previousTerm_);
+    sigaction(SIGINT, &previousInt_, nullptr);
+    sigaction(SIGTERM, &previousTerm_, nullptr);
   }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
 
  private:
-  void (*previousInt_)(int);
-  void (*previousTerm_)(int);
+  struct sigaction previousInt_ {};
+  struct sigaction previousTerm_ {};
 };
 
+// Paths name the same file when their folder and name agree once links are followed; spelling
+// ("a.csv", "./a.csv", "dir/../a.csv") does not matter, and neither does whether it exists yet.
 bool samePath(const std::string& a, const std::string& b) {
-  std::error_code ea, eb;
-  const auto ca = std::filesystem::weakly_canonical(a, ea);
-  const auto cb = std::filesystem::weakly_canonical(b, eb);
-  return (ea || eb) ? a == b : ca == cb;
+  const std::optional<FileIdentity> ia = fileIdentity(a), ib = fileIdentity(b);
+  return (ia && ib) ? *ia == *ib : a == b;
 }
 
 void checkOutputPaths(const Options& o) {
@@ -57,12 +68,31 @@ void checkOutputPaths(const Options& o) {
     }
   }
   if (!o.outPath.empty() && !o.finalPath.empty() && samePath(o.outPath, o.finalPath)) {
-    throw UsageError("--out and --final name the same file '" + o.outPath + "'");
+    throw UsageError("--out and --final name the same file ('" + o.outPath + "', '" +
+                     o.finalPath + "')");
   }
   // --final may replace the scenario (to continue in place), a CSV may not.
   if (!o.outPath.empty() && !o.scenarioPath.empty() && o.scenarioPath != "-" &&
       samePath(o.outPath, o.scenarioPath)) {
-    throw UsageError("--out would overwrite the scenario file '" + o.outPath + "'");
+    throw UsageError("--out would overwrite the scenario file '" + o.scenarioPath + "'");
+  }
+}
+
+// A run whose energy or momentum is not finite has not computed anything meaningful, even when
+// the state itself still is (gravity.mu = 1e308 overflows the potential energy).
+void requireFiniteDiagnostics(const Diagnostics& d, double t) {
+  const std::pair<const char*, bool> checks[] = {
+      {"total energy", std::isfinite(d.totalEnergy)},
+      {"angular momentum", d.angularMomentum_N.allFinite()},
+      {"rotational energy", std::isfinite(d.rotationalEnergy)},
+      {"rotational angular momentum", d.rotationalAngularMomentum_N.allFinite()},
+      {"orbital energy", std::isfinite(d.orbitalEnergy)},
+      {"orbital angular momentum", d.orbitalAngularMomentum_N.allFinite()}};
+  for (const auto& [name, finite] : checks) {
+    if (!finite) {
+      throw std::runtime_error(std::string("the ") + name + " became non-finite at t = " +
+                               formatRoundTrip(t) + " s");
+    }
   }
 }
 
@@ -148,18 +178,20 @@ int runSimulate(const Options& o) {
       const auto start = Clock::now();
       if (!state.allFinite()) {
         throw std::runtime_error("the simulation diverged: non-finite state at t = " +
-                                 std::to_string(t) + " s");
+                                 formatRoundTrip(t) + " s");
       }
       const Diagnostics d = sc->diagnostics(state);
+      requireFiniteDiagnostics(d, t);
       report.conservation.add(d);
       if (csv) csv->write(csvRow(t, state, d));
       report.finalTime = t;
       progress.update(t);
       outputTime += Clock::now() - start;
-      return gInterrupted == 0;
+      return true;
     };
     const auto start = Clock::now();
-    report.stats = integrate(*sc, o.method, sim.integrator, sim.duration, sim.outputEvery, &x, onOutput);
+    report.stats = integrate(*sc, o.method, sim.integrator, sim.duration, sim.outputEvery, &x,
+                             onOutput, &gInterrupted);
     report.wallTime = std::chrono::duration<double>(Clock::now() - start).count();
   }
   report.outputTime = std::chrono::duration<double>(outputTime).count();
@@ -170,18 +202,14 @@ int runSimulate(const Options& o) {
   report.finalScenario = scenario;
   setInitialState(&report.finalScenario, *sc, x);
   if (final) final->write(scenarioToJson(report.finalScenario));
-  if (csv) csv->close();
-  if (final) final->close();
-  if (csv) csv->commit();
-  if (final) final->commit();
+  AtomicOutputFile::commitAll({csv ? &*csv : nullptr, final ? &*final : nullptr});
 
   if (o.json) {
     std::cout << toJsonText(reportJson(report), NumberFormat::kShortest);
   } else {
     printReport(report, std::cout);
   }
-  std::cout.flush();
-  return std::cout ? 0 : 1;
+  return 0;
 }
 
 }  // namespace backsub::cli

@@ -3,6 +3,7 @@
 
 #include <backsub/errors.h>
 #include <backsub/mrp.h>
+#include <backsub/scenario.h>
 
 #include <algorithm>
 #include <cmath>
@@ -38,15 +39,13 @@ void resizeAll(Eigen::Index n, std::initializer_list<Eigen::VectorXd*> vectors) 
 
 void requireFinite(const Eigen::VectorXd& x, double t) {
   if (!x.allFinite()) {
-    throw std::runtime_error("integration: the state became non-finite at t = " + std::to_string(t));
+    throw std::runtime_error("integration: the state became non-finite at t = " +
+                             formatRoundTrip(t) + " s");
   }
 }
 
-// Steps of size dt that cover `duration`, the last one possibly shorter. The slack keeps
-// duration = n dt (up to rounding) from adding a sliver of a step.
-long countSteps(double duration, double dt) {
-  const double n = std::ceil(duration / dt - 1e-9);
-  return n > 0 ? static_cast<long>(n) : 0;
+bool stopNow(const volatile std::sig_atomic_t* stopRequested) {
+  return stopRequested && *stopRequested != 0;
 }
 
 double stepEndTime(long i, long n, double dt, double duration) {
@@ -56,6 +55,7 @@ double stepEndTime(long i, long n, double dt, double duration) {
 void validate(const IntegratorSettings& s, double duration, int outputEvery) {
   checkParamRule("simulation.dt", gen::ParamRule::kPositive, s.dt);
   checkParamRule("simulation.duration", gen::ParamRule::kNonNegative, duration);
+  stepCount(duration, s.dt);
   if (s.kind == IntegratorSettings::Kind::kRK4 && outputEvery < 1) {
     throw InputError("simulation.output_every: must be >= 1");
   }
@@ -71,11 +71,16 @@ void validate(const IntegratorSettings& s, double duration, int outputEvery) {
 
 IntegrationStats integrateRK4(const Spacecraft& sc, Method method, const IntegratorSettings& s,
                               double duration, int outputEvery, Eigen::VectorXd* x,
-                              const OutputCallback& output) {
+                              const OutputCallback& output,
+                              const volatile std::sig_atomic_t* stopRequested) {
   IntegrationStats stats;
   RK4Workspace ws;
-  const long n = countSteps(duration, s.dt);
+  const long n = stepCount(duration, s.dt);
   for (long i = 1; i <= n; ++i) {
+    if (stopNow(stopRequested)) {
+      stats.stopped = true;
+      break;
+    }
     const double h = i == n ? duration - static_cast<double>(n - 1) * s.dt : s.dt;
     rk4Step(sc, method, h, x, &ws);
     ++stats.steps;
@@ -88,20 +93,25 @@ IntegrationStats integrateRK4(const Spacecraft& sc, Method method, const Integra
 }
 
 IntegrationStats integrateRKF45(const Spacecraft& sc, Method method, const IntegratorSettings& s,
-                                double duration, Eigen::VectorXd* x, const OutputCallback& output) {
+                                double duration, Eigen::VectorXd* x, const OutputCallback& output,
+                                const volatile std::sig_atomic_t* stopRequested) {
   IntegrationStats stats;
   RKF45Workspace ws;
-  const long nOutputs = countSteps(duration, s.dt);
+  const long nOutputs = stepCount(duration, s.dt);
   double t = 0;
   double h = s.dt;  // the controller shrinks it on the first rejections if needed
   for (long k = 1; k <= nOutputs; ++k) {
     const double tOut = stepEndTime(k, nOutputs, s.dt, duration);
     while (t < tOut) {
+      if (stopNow(stopRequested)) {
+        stats.stopped = true;
+        return stats;
+      }
       const double remaining = tOut - t;
       const bool reachesOutput = h >= remaining;
       const double hTry = reachesOutput ? remaining : h;
       if (hTry <= 16 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t))) {
-        throw std::runtime_error("rkf45: step size underflow at t = " + std::to_string(t));
+        throw std::runtime_error("rkf45: step size underflow at t = " + formatRoundTrip(t) + " s");
       }
       double hNext = hTry;
       const bool accepted = rkf45Step(sc, method, s, hTry, x, &hNext, &ws);
@@ -123,6 +133,18 @@ IntegrationStats integrateRKF45(const Spacecraft& sc, Method method, const Integ
 }
 
 }  // namespace
+
+long stepCount(double duration, double dt) {
+  // The comparison is false for NaN and infinity too, so only finite ratios reach the cast.
+  const double ratio = duration / dt;
+  if (!(ratio <= static_cast<double>(kMaxSteps))) {
+    throw InputError("simulation.duration: duration / simulation.dt = " + formatRoundTrip(duration) +
+                     " / " + formatRoundTrip(dt) + " is more than the " + std::to_string(kMaxSteps) +
+                     " steps one run may take");
+  }
+  const double n = std::ceil(ratio - 1e-9);
+  return n > 0 ? static_cast<long>(n) : 0;
+}
 
 void switchMrpShadowSet(Eigen::VectorXd* x) {
   const Vec3 sigma = x->segment<3>(6);
@@ -186,7 +208,8 @@ bool rkf45Step(const Spacecraft& sc, Method method, const IntegratorSettings& se
 
 IntegrationStats integrate(const Spacecraft& sc, Method method, const IntegratorSettings& settings,
                            double duration, int outputEvery, Eigen::VectorXd* x,
-                           const OutputCallback& output) {
+                           const OutputCallback& output,
+                           const volatile std::sig_atomic_t* stopRequested) {
   validate(settings, duration, outputEvery);
   if (static_cast<std::size_t>(x->size()) != sc.stateSize()) {
     throw std::invalid_argument("integrate: state vector has " + std::to_string(x->size()) +
@@ -194,9 +217,9 @@ IntegrationStats integrate(const Spacecraft& sc, Method method, const Integrator
   }
   if (output && !output(0.0, *x)) return {};
   if (settings.kind == IntegratorSettings::Kind::kRK4) {
-    return integrateRK4(sc, method, settings, duration, outputEvery, x, output);
+    return integrateRK4(sc, method, settings, duration, outputEvery, x, output, stopRequested);
   }
-  return integrateRKF45(sc, method, settings, duration, x, output);
+  return integrateRKF45(sc, method, settings, duration, x, output, stopRequested);
 }
 
 }  // namespace backsub

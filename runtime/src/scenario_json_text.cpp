@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include <backsub/errors.h>
+#include <backsub/scenario.h>
 
 namespace backsub::detail {
 namespace {
@@ -30,8 +32,9 @@ bool isNonFiniteToken(const std::string& token) {
   return end == token.c_str() + token.size() && std::isinf(value);
 }
 
-// Replaces non-finite number tokens outside strings by the marker string. Returns false (and
-// leaves *out alone) when there is none, so parse errors keep the user's line and column.
+// Replaces non-finite number tokens outside strings by the marker string, and "-0" by "-0.0"
+// (the parser reads an integer -0 as +0). Returns false (and leaves *out alone) when there is
+// neither, so parse errors keep the user's line and column.
 bool markNonFinite(std::string_view text, std::string* out) {
   std::string result;
   result.reserve(text.size() + 32);
@@ -52,6 +55,9 @@ bool markNonFinite(std::string_view text, std::string* out) {
       if (isNonFiniteToken(token)) {
         result += "\"\\u0001non-finite number\"";
         changed = true;
+      } else if (token == "-0") {
+        result += "-0.0";
+        changed = true;
       } else {
         result += token;
       }
@@ -66,15 +72,20 @@ bool markNonFinite(std::string_view text, std::string* out) {
 }
 
 // Tracks where the parser is, to name the path of a duplicated key.
+// Also bounds the nesting depth while parsing, before a hostile document costs anything.
 class DuplicateKeyCheck {
  public:
+  explicit DuplicateKeyCheck(std::string source) : source_(std::move(source)) {}
   bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
     switch (event) {
       case json::parse_event_t::object_start:
-        frames_.push_back(Frame{true, {}, {}, 0});
-        break;
       case json::parse_event_t::array_start:
-        frames_.push_back(Frame{false, {}, {}, 0});
+        if (frames_.size() >= kMaxScenarioDepth) {
+          throw InputError(source_ + ": " + (path().empty() ? "the document" : path()) +
+                           " nests objects and arrays more than " +
+                           std::to_string(kMaxScenarioDepth) + " deep");
+        }
+        frames_.push_back(Frame{event == json::parse_event_t::object_start, {}, {}, 0});
         break;
       case json::parse_event_t::key: {
         Frame& top = frames_.back();
@@ -120,6 +131,7 @@ class DuplicateKeyCheck {
     return p;
   }
 
+  std::string source_;
   std::vector<Frame> frames_;
 };
 
@@ -136,10 +148,15 @@ json parseDocument(std::string_view text, const std::string& source) {
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
     throw InputError(source + ": empty scenario file");
   }
+  // The parser would stop at a NUL and ignore what follows; JSON text never contains one.
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
+    throw InputError(source + ": contains a NUL byte at offset " + std::to_string(nul) +
+                     " (not a JSON text file)");
+  }
   std::string marked;
   const std::string_view input = markNonFinite(text, &marked) ? std::string_view(marked) : text;
   try {
-    return json::parse(input.begin(), input.end(), DuplicateKeyCheck{});
+    return json::parse(input.begin(), input.end(), DuplicateKeyCheck{source});
   } catch (const json::exception& e) {
     // nlohmann's message reads "[json.exception.parse_error.101] parse error at line 3, ...".
     std::string what = e.what();

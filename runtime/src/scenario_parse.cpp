@@ -8,7 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <istream>
 
 #include <backsub/scenario.h>
 
@@ -272,15 +272,34 @@ Scenario parseScenario(std::string_view text, const std::string& source) {
   return s;
 }
 
-Scenario loadScenario(const std::string& path) {
+std::string readScenarioText(std::istream& in, const std::string& source, std::size_t maxBytes) {
+  std::string text;
+  char chunk[1 << 16];
+  while (in) {
+    in.read(chunk, sizeof chunk);
+    const std::size_t got = static_cast<std::size_t>(in.gcount());
+    if (const void* nul = std::memchr(chunk, '\0', got)) {
+      fail(source, "contains a NUL byte at offset " +
+                       std::to_string(text.size() + static_cast<std::size_t>(
+                                                        static_cast<const char*>(nul) - chunk)) +
+                       " (not a JSON text file)");
+    }
+    if (got > maxBytes - std::min(maxBytes, text.size())) {
+      fail(source, "is larger than the limit of " + std::to_string(maxBytes) +
+                       " bytes (the backsub command takes another from BACKSUB_MAX_SCENARIO_BYTES)");
+    }
+    text.append(chunk, got);
+  }
+  if (in.bad()) fail(source, "cannot read scenario file");
+  return text;
+}
+
+Scenario loadScenario(const std::string& path, std::size_t maxBytes) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a scenario file");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, std::string("cannot open scenario file: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) fail(path, "cannot read scenario file");
-  return parseScenario(text.str(), path);
+  return parseScenario(readScenarioText(in, path, maxBytes), path);
 }
 
 }  // namespace backsub

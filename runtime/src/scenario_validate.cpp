@@ -34,6 +34,7 @@ void checkSimulation(const SimulationSettings& sim) {
   const IntegratorSettings& in = sim.integrator;
   checkParamRule("simulation.dt", ParamRule::kPositive, in.dt);
   checkParamRule("simulation.duration", ParamRule::kNonNegative, sim.duration);
+  stepCount(sim.duration, in.dt);
   if (sim.outputEvery < 1) {
     fail("simulation.output_every", "must be an integer >= 1, is " + std::to_string(sim.outputEvery));
   }

@@ -2,6 +2,7 @@
 // Integrators on the flat state vector of a Spacecraft. MRP shadow-set switch after each full step.
 
 #include <Eigen/Core>
+#include <csignal>
 #include <functional>
 
 #include <backsub/spacecraft.h>
@@ -22,7 +23,16 @@ struct IntegrationStats {
   long steps = 0;           // accepted steps
   long rejectedSteps = 0;   // RKF45 only
   long derivativeCalls = 0;
+  bool stopped = false;     // *stopRequested became nonzero before the end
 };
+
+// The most steps (RK4) or output intervals (RKF45) one run may take: ceil(duration / dt) is
+// counted in integers, and a ratio beyond this (or an infinite one) is refused rather than cast.
+inline constexpr long kMaxSteps = 1'000'000'000'000;  // 1e12
+
+// ceil(duration / dt), without the sliver of a step that rounding of duration = n dt would add.
+// Throws InputError naming simulation.duration and simulation.dt when it exceeds kMaxSteps.
+long stepCount(double duration, double dt);
 
 // Integrates from t = 0 to `duration`; output every `outputEvery`-th step for RK4 (and at the end),
 // every dt for RKF45 (never stepping past an output time; outputEvery is not used).
@@ -30,10 +40,13 @@ struct IntegrationStats {
 // RKF45 controls the 4th-order error estimate per component against absTol + relTol |x_i| and
 // advances with the 5th-order solution. Throws InputError for invalid settings (naming the
 // scenario field, e.g. "simulation.dt"), std::runtime_error if the state becomes non-finite or
-// the RKF45 step size underflows. An empty `output` is allowed.
+// the RKF45 step size underflows. An empty `output` is allowed. `stopRequested` (a signal
+// handler's flag, say) is read before every step: once nonzero, integrate returns with
+// stats.stopped set and x at the last completed step.
 IntegrationStats integrate(const Spacecraft& sc, Method method, const IntegratorSettings& settings,
                            double duration, int outputEvery, Eigen::VectorXd* x,
-                           const OutputCallback& output);
+                           const OutputCallback& output,
+                           const volatile std::sig_atomic_t* stopRequested = nullptr);
 
 // One RK4 step of size h in place (with the shadow-set switch). Allocation-free given workspace
 // (it is resized on first use, or when the state size changes).

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <iosfwd>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -73,12 +74,24 @@ struct Scenario {
   }
 };
 
+// Limits that keep a hostile or mistaken input cheap to refuse. The format itself nests 5 deep
+// (document, list, effector, matrix, row). Reading stops as soon as the text exceeds maxBytes
+// (so /dev/zero or /dev/urandom are refused at once, by their NUL bytes, or after maxBytes);
+// the CLI takes another limit from the BACKSUB_MAX_SCENARIO_BYTES environment variable.
+inline constexpr std::size_t kMaxScenarioDepth = 16;
+inline constexpr std::size_t kDefaultMaxScenarioBytes = std::size_t{256} << 20;  // 256 MiB
+
+// Reads all of `in` as scenario text. Throws InputError naming `source` when the text is
+// longer than maxBytes or contains a NUL byte, or when reading fails.
+std::string readScenarioText(std::istream& in, const std::string& source,
+                             std::size_t maxBytes = kDefaultMaxScenarioBytes);
+
 // Parses and validates scenario JSON. Every problem throws InputError with one line that starts
 // with the field path ("hinged_rigid_bodies[1].dcm_HB: ..."); `source` names the text in
 // messages that concern the whole document (parse errors, empty input).
 Scenario parseScenario(std::string_view text, const std::string& source = "<string>");
 // Reads and parses a file; a missing or unreadable file is an InputError too.
-Scenario loadScenario(const std::string& path);
+Scenario loadScenario(const std::string& path, std::size_t maxBytes = kDefaultMaxScenarioBytes);
 // The value rules of SPEC section 4 (positive masses, inertia, unit vectors, rotations,
 // simulation settings). parseScenario calls it; call it for scenarios built in code.
 void validateScenario(const Scenario& scenario);

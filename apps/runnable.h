@@ -1,0 +1,27 @@
+#pragma once
+// What `validate` adds to the scenario rules: that the scenario can actually be run.
+
+#include <string>
+
+#include <backsub/scenario.h>
+
+namespace backsub::cli {
+
+// Throws InputError naming `name` when the state derivative or the diagnostics (energy,
+// momentum) at the initial state are not finite: parameters within the rules can still
+// overflow (a mass of 1e300, gravity.mu = 1e308).
+void requireRunnable(const std::string& name, const Scenario& scenario, const Spacecraft& sc);
+
+// The largest |eigenvalue| of the state Jacobian at the initial state (central differences), in
+// rad/s; the fastest natural motion has the period 2 pi / rate. Negative for state vectors
+// larger than kMaxJacobianStates, where the dense eigenproblem would cost more than the check.
+inline constexpr std::size_t kMaxJacobianStates = 400;
+double fastestRate(const Scenario& scenario, const Spacecraft& sc);
+
+// One warning line when an RK4 step exceeds kStepsPerPeriod-th of the fastest natural period
+// (the run is then inaccurate without failing: k = 3e4 with dt = 0.1 drifts energy by half);
+// empty otherwise and for rkf45, which chooses its own steps.
+inline constexpr double kStepsPerPeriod = 10;
+std::string stepSizeWarning(const Scenario& scenario, const Spacecraft& sc);
+
+}  // namespace backsub::cli
