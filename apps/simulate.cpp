@@ -155,7 +155,9 @@ int runSimulate(const Options& o) {
   const std::unique_ptr<Spacecraft> sc = buildSpacecraft(scenario);
   Eigen::VectorXd x = initialState(scenario, *sc);
 
-  // 2. Outputs under temporary names; their destructors remove them if anything below throws.
+  // 2. Outputs under temporary names; their destructors remove them if anything below throws,
+  // a signal included once the guard is in place.
+  const InterruptGuard interruptGuard;
   std::optional<AtomicOutputFile> csv, final;
   if (!o.outPath.empty()) {
     csv.emplace(o.outPath);
@@ -170,7 +172,6 @@ int runSimulate(const Options& o) {
   report.outPath = o.outPath;
   report.finalPath = o.finalPath;
   const SimulationSettings& sim = scenario.simulation;
-  const InterruptGuard interruptGuard;
   Clock::duration outputTime{};
   {
     ProgressBar progress(sim.duration);

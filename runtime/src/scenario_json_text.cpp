@@ -81,8 +81,9 @@ class DuplicateKeyCheck {
       case json::parse_event_t::object_start:
       case json::parse_event_t::array_start:
         if (frames_.size() >= kMaxScenarioDepth) {
-          throw InputError(source_ + ": " + (path().empty() ? "the document" : path()) +
-                           " nests objects and arrays more than " +
+          // A field path when there is one ("hub.mass[0][0]..."), else the document's name.
+          throw InputError((frames_.front().isObject ? "" : source_ + ": ") + path() +
+                           ": nests objects and arrays more than " +
                            std::to_string(kMaxScenarioDepth) + " deep");
         }
         frames_.push_back(Frame{event == json::parse_event_t::object_start, {}, {}, 0});

@@ -10,7 +10,8 @@ gtest_discover_tests(backsub_scenario_tests TEST_PREFIX "scenario." PROPERTIES T
 
 if(TARGET backsub_cli)
   add_executable(backsub_cli_tests cli_runner.cpp test_all_scenarios.cpp test_cli_bad_input.cpp
-                                   test_cli_runs.cpp)
+                                   test_cli_runs.cpp
+                                   test_cli_reliability.cpp)
   target_link_libraries(backsub_cli_tests PRIVATE backsub::backsub nlohmann_json::nlohmann_json
                         GTest::gtest_main)
   target_compile_definitions(backsub_cli_tests PRIVATE

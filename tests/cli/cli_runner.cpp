@@ -56,7 +56,8 @@ std::vector<std::string> lines(const std::string& text) {
   return result;
 }
 
-RunResult runBacksub(const std::vector<std::string>& args, const std::string& input) {
+RunResult runBacksub(const std::vector<std::string>& args, const std::string& input,
+                     const RunOptions& options) {
   // Output goes to files of a directory of its own, so the caller's directory only holds what
   // backsub itself wrote.
   const TempDir capture;
@@ -67,8 +68,10 @@ RunResult runBacksub(const std::vector<std::string>& args, const std::string& in
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, inPath.c_str(), O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, outPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const std::string& stdoutPath = options.stdoutPath.empty() ? outPath : options.stdoutPath;
+  posix_spawn_file_actions_addopen(&actions, 1, stdoutPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&actions, 2, errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (!options.cwd.empty()) posix_spawn_file_actions_addchdir_np(&actions, options.cwd.c_str());
   std::vector<std::string> argStrings{BACKSUB_EXE};
   argStrings.insert(argStrings.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -83,7 +86,7 @@ RunResult runBacksub(const std::vector<std::string>& args, const std::string& in
   }
   RunResult r;
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = readFile(outPath);
+  r.out = options.stdoutPath.empty() ? readFile(outPath) : "";
   r.err = readFile(errPath);
   return r;
 }

@@ -12,8 +12,14 @@ struct RunResult {
   std::string err;
 };
 
+struct RunOptions {
+  std::string cwd;         // empty: the test's own working directory
+  std::string stdoutPath;  // empty: captured into RunResult::out
+};
+
 // Runs BACKSUB_EXE with args; stdin is `input` (empty: /dev/null).
-RunResult runBacksub(const std::vector<std::string>& args, const std::string& input = "");
+RunResult runBacksub(const std::vector<std::string>& args, const std::string& input = "",
+                     const RunOptions& options = {});
 
 // A fresh directory, removed with its contents on destruction.
 class TempDir {

@@ -345,6 +345,12 @@ std::vector<UsageCase> usageCases() {
        "same file"},
       {"OutIsADirectory", {"simulate", "@GOOD@", "--out", "@DIR@/"}, "is a directory"},
       {"OutOverwritesScenario", {"simulate", "@GOOD@", "--out", "@GOOD@"}, "overwrite the scenario"},
+      {"OutIsDash", {"simulate", "@GOOD@", "--out", "-"}, "--out does not take '-'"},
+      {"FinalIsDash", {"simulate", "@GOOD@", "--final=-"}, "--final does not take '-'"},
+      {"OutTwice", {"simulate", "@GOOD@", "--out", "@DIR@/a", "--out=@DIR@/b"}, "--out given twice"},
+      {"MethodTwice", {"derivatives", "@GOOD@", "--method", "lu", "--method", "ldlt"},
+       "--method given twice"},
+      {"JsonTwice", {"simulate", "@GOOD@", "--json", "--json"}, "--json given twice"},
   };
 }
 
@@ -357,7 +363,7 @@ TEST_P(Usage, Exits2WithOneLineAndWritesNothing) {
   std::vector<std::string> args;
   for (std::string a : GetParam().args) {
     if (a == "@GOOD@") a = good;
-    if (a.rfind("@DIR@", 0) == 0) a = dir.path() + a.substr(5);
+    if (const std::size_t at = a.find("@DIR@"); at != std::string::npos) a.replace(at, 5, dir.path());
     args.push_back(a);
   }
   const RunResult r = runBacksub(args);

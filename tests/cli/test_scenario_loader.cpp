@@ -233,5 +233,105 @@ TEST(Validate, ChecksScenariosBuiltInCode) {
   EXPECT_THROW(validateScenario(s), InputError);
 }
 
+// Negative zero used to be written as "-0", which the JSON parser reads as the integer +0.
+TEST(Writer, NegativeZeroReadsBackAsNegativeZero) {
+  Scenario s = parseScenario(test::goodScenario().dump());
+  s.hubState.omega_BN_B = Vec3(-0.0, 0.0, -0.0);
+  s.force_B = Vec3(0.0, -0.0, 1.0);
+  const Scenario back = parseScenario(scenarioToJson(s));
+  EXPECT_TRUE(std::signbit(back.hubState.omega_BN_B(0)));
+  EXPECT_FALSE(std::signbit(back.hubState.omega_BN_B(1)));
+  EXPECT_TRUE(std::signbit(back.hubState.omega_BN_B(2)));
+  EXPECT_TRUE(std::signbit(back.force_B(1)));
+  // Hand-written "-0" and "-0.0" too, but not a "-0" inside a string.
+  json j = test::goodScenario();
+  std::string text = j.dump();
+  const std::string from = "\"omega_BN_B\":[0.1,-0.1,0.1]";
+  ASSERT_NE(text.find(from), std::string::npos) << text;
+  text.replace(text.find(from), from.size(), "\"omega_BN_B\":[-0,-0.0,0]");
+  const Scenario hand = parseScenario(text);
+  EXPECT_TRUE(std::signbit(hand.hubState.omega_BN_B(0)));
+  EXPECT_TRUE(std::signbit(hand.hubState.omega_BN_B(1)));
+  EXPECT_FALSE(std::signbit(hand.hubState.omega_BN_B(2)));
+  j["simulation"]["integrator"] = "-0";
+  EXPECT_NE(errorOf(j.dump()).find("unknown integrator \"-0\""), std::string::npos);
+}
+
+// A NUL byte used to end parsing silently, so whatever followed it was ignored.
+TEST(Limits, NulBytesAreRefusedWithTheirOffset) {
+  std::string text = test::goodScenario().dump();
+  const std::size_t at = text.size();
+  text += std::string("\0{\"junk\": 1}", 12);
+  EXPECT_EQ(errorOf(text), "test.json: contains a NUL byte at offset " + std::to_string(at) +
+                               " (not a JSON text file)");
+  std::istringstream in(text);
+  try {
+    readScenarioText(in, "in");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("NUL byte at offset " + std::to_string(at)),
+              std::string::npos);
+  }
+}
+
+// /dev/zero and /dev/urandom used to be read until bad_alloc.
+TEST(Limits, EndlessDevicesAreRefusedAtOnce) {
+  for (const char* device : {"/dev/zero", "/dev/urandom"}) {
+    try {
+      loadScenario(device);
+      ADD_FAILURE() << device;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(std::string(device) + ": contains a NUL byte", 0), 0u)
+          << e.what();
+    }
+  }
+}
+
+TEST(Limits, TextLongerThanTheLimitIsRefused) {
+  const std::string text = test::goodScenario().dump();
+  std::istringstream exact(text);
+  EXPECT_EQ(readScenarioText(exact, "in", text.size()), text);
+  std::istringstream longer(text);
+  try {
+    readScenarioText(longer, "in", text.size() - 1);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("in: is larger than the limit of " +
+                                              std::to_string(text.size() - 1) + " bytes", 0),
+              0u)
+        << e.what();
+  }
+}
+
+// Deep nesting used to take minutes and gigabytes before the first field was even read.
+TEST(Limits, NestingIsBoundedWhileParsing) {
+  const std::size_t depth = 10'000'000;
+  const std::string deep = std::string(depth, '[') + std::string(depth, ']');
+  std::string path;
+  for (std::size_t i = 0; i < kMaxScenarioDepth; ++i) path += "[0]";
+  EXPECT_EQ(errorOf(deep), "test.json: " + path + ": nests objects and arrays more than 16 deep");
+  // Exactly the limit is a shape error, not a nesting one.
+  const std::string atLimit = std::string(kMaxScenarioDepth, '[') + std::string(kMaxScenarioDepth, ']');
+  EXPECT_EQ(errorOf(atLimit).find("nests"), std::string::npos) << errorOf(atLimit);
+  json j = test::goodScenario();
+  j["hub"]["mass"] = json::parse(std::string(20, '[') + "1" + std::string(20, ']'));
+  EXPECT_EQ(errorOf(j.dump()), "hub.mass[0][0][0][0][0][0][0][0][0][0][0][0][0][0]: "
+                               "nests objects and arrays more than 16 deep")
+      << errorOf(j.dump());
+}
+
+// ceil(duration / dt) beyond what one run may take used to become "0 steps" and success.
+TEST(Limits, StepCountBeyondTheCapIsRefusedByTheLoader) {
+  json j = test::goodScenario();
+  j["simulation"]["duration"] = 1e19;
+  j["simulation"]["dt"] = 1;
+  EXPECT_EQ(errorOf(j.dump()).rfind("simulation.duration: duration / simulation.dt = 1e+19 / 1", 0),
+            0u)
+      << errorOf(j.dump());
+  j["simulation"]["duration"] = 10;
+  j["simulation"]["dt"] = 5e-324;
+  EXPECT_EQ(errorOf(j.dump()).rfind("simulation.duration: ", 0), 0u) << errorOf(j.dump());
+}
+
 }  // namespace
 }  // namespace backsub

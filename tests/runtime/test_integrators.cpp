@@ -5,6 +5,8 @@
 #include <backsub/integrators.h>
 
 #include <cmath>
+#include <csignal>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -153,6 +155,69 @@ TEST(Integrate, RejectsInvalidSettingsNamingTheField) {
   s.kind = IntegratorSettings::Kind::kRKF45;
   s.relTol = -1;
   EXPECT_EQ(messageOf(s, 1.0, 1).rfind("simulation.rel_tol: ", 0), 0u);
+}
+
+// duration / dt beyond any representable step count used to be cast to long (undefined; in
+// practice "0 steps" and a successful, empty run).
+TEST(Integrate, RefusesMoreStepsThanTheCapNamingBothFields) {
+  Eigen::VectorXd x;
+  const Spacecraft sc = coastingHub(&x);
+  const Eigen::VectorXd x0 = x;
+  const std::pair<double, double> hostile[] = {{1e19, 1}, {1e300, 1e-10}, {10, 5e-324},
+                                               {1.0000001e12, 1}};
+  for (const IntegratorSettings::Kind kind :
+       {IntegratorSettings::Kind::kRK4, IntegratorSettings::Kind::kRKF45}) {
+    for (const auto& [duration, dt] : hostile) {
+      IntegratorSettings s;
+      s.kind = kind;
+      s.dt = dt;
+      bool called = false;
+      try {
+        integrate(sc, Method::kBackSubstitution, s, duration, 1, &x,
+                  [&](double, const Eigen::VectorXd&) { return called = true; });
+        ADD_FAILURE() << "no error for duration " << duration << ", dt " << dt;
+      } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(what.rfind("simulation.duration: ", 0), 0u) << what;
+        EXPECT_NE(what.find("simulation.dt"), std::string::npos) << what;
+      }
+      EXPECT_FALSE(called) << "refused before any output";
+      EXPECT_EQ(x, x0);
+    }
+  }
+  // The cap itself is allowed, counted exactly in integers.
+  EXPECT_EQ(stepCount(1e12, 1), kMaxSteps);
+  EXPECT_EQ(stepCount(1e12 * 0.5, 0.5), kMaxSteps);
+  EXPECT_EQ(stepCount(1.05, 0.1), 11);
+  EXPECT_EQ(stepCount(0, 0.1), 0);
+}
+
+// The stop flag is read before every step, not only at outputs: with one output at the end,
+// a flag raised at t = 0 must stop the run before its first step.
+TEST(Integrate, StopFlagIsReadBetweenOutputs) {
+  for (const IntegratorSettings::Kind kind :
+       {IntegratorSettings::Kind::kRK4, IntegratorSettings::Kind::kRKF45}) {
+    Eigen::VectorXd x;
+    const Spacecraft sc = coastingHub(&x);
+    const Eigen::VectorXd x0 = x;
+    IntegratorSettings s;
+    s.kind = kind;
+    s.dt = kind == IntegratorSettings::Kind::kRK4 ? 0.001 : 10.0;  // rkf45: one long interval
+    volatile std::sig_atomic_t stop = 0;
+    int outputs = 0;
+    const IntegrationStats stats = integrate(
+        sc, Method::kBackSubstitution, s, 10.0, 1000000, &x,
+        [&](double, const Eigen::VectorXd&) {
+          ++outputs;
+          stop = 1;
+          return true;
+        },
+        &stop);
+    EXPECT_TRUE(stats.stopped);
+    EXPECT_EQ(stats.steps, 0);
+    EXPECT_EQ(outputs, 1);
+    EXPECT_EQ(x, x0);
+  }
 }
 
 }  // namespace
