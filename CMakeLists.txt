@@ -19,6 +19,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 
 include(BacksubWarnings)
+include(BacksubSanitize)
 include(BacksubPython)
 
 add_subdirectory(generated)

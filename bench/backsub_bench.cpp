@@ -1,11 +1,13 @@
 // One full derivative evaluation (state in, every acceleration out) by back-substitution and by
 // the full mass matrix with four Eigen solvers, over the paper's (Ns, Np) grid.
 #include <backsub/integrators.h>
+#include <backsub/scenario.h>
 #include <backsub/spacecraft.h>
 
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <random>
 #include <string>
 #include <utility>
@@ -96,6 +98,42 @@ void rk4Step(benchmark::State& state) {
   }
 }
 
+// A scenario file of N identical panels, as a user with a large model would write one.
+std::string panelsScenario(int numPanels) {
+  const std::string panel =
+      R"({"mass": 80, "I_Sc_S": [[80, 0, 0], [0, 40, 0], [0, 0, 40]], "d": 1.5, "k": 300, "c": 0,)"
+      R"( "r_HB_B": [0, 1, 0.5], "dcm_HB": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "theta": 0,)"
+      R"( "theta_dot": 0})";
+  std::string text =
+      R"({"hub": {"mass": 750, "r_BcB_B": [0, 0, 0], "I_Bc_B": [[900, 0, 0], [0, 800, 0],)"
+      R"( [0, 0, 600]], "r_BN_N": [0, 0, 0], "v_BN_N": [0, 0, 0], "sigma_BN": [0, 0, 0],)"
+      R"( "omega_BN_B": [0, 0, 0]}, "hinged_rigid_bodies": [)";
+  for (int i = 0; i < numPanels; ++i) text += (i ? ",\n" : "\n") + panel;
+  return text + "]}\n";
+}
+
+// Loading and building must stay linear in the number of effectors: the fitted complexity
+// ("BigO" rows) of these two says whether they are (building was quadratic: issue 17).
+void loadScenarioText(benchmark::State& state) {
+  const std::string text = panelsScenario(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    const backsub::Scenario s = backsub::parseScenario(text);
+    benchmark::DoNotOptimize(&s);
+  }
+  state.SetComplexityN(state.range(0));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(text.size()));
+}
+
+void buildSpacecraft(benchmark::State& state) {
+  const backsub::Scenario s = backsub::parseScenario(panelsScenario(static_cast<int>(state.range(0))));
+  for (auto _ : state) {
+    const auto sc = backsub::buildSpacecraft(s);
+    benchmark::DoNotOptimize(sc.get());
+  }
+  state.SetComplexityN(state.range(0));
+}
+
 std::vector<std::pair<int, int>> grid() {
   std::vector<std::pair<int, int>> cells;
   for (int ns = 0; ns <= 10; ++ns)
@@ -116,6 +154,14 @@ const bool registered = [] {
     for (const auto& [ns, np] : grid()) b->Args({ns, np});
   }
   benchmark::RegisterBenchmark("RK4Step", rk4Step)->Args({10, 10});
+  for (const auto& [name, f] : {std::pair{"LoadScenario", loadScenarioText},
+                                std::pair{"BuildSpacecraft", buildSpacecraft}}) {
+    benchmark::RegisterBenchmark(name, f)
+        ->RangeMultiplier(4)
+        ->Range(256, 16384)
+        ->Complexity()
+        ->Unit(benchmark::kMillisecond);
+  }
   return true;
 }();
 

@@ -24,6 +24,7 @@ def run_benchmarks(bench: str, min_time: float) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "bench.json"
         cmd = [bench, f"--benchmark_min_time={min_time}", f"--benchmark_out={out}",
+               "--benchmark_filter=^(" + "|".join(METHODS) + ")/",
                "--benchmark_out_format=json"]
         print("running:", " ".join(cmd), file=sys.stderr)
         subprocess.run(cmd, check=True, stdout=sys.stderr)

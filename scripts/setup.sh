@@ -4,6 +4,11 @@ set -euo pipefail
 
 BACKSUB_PACKAGES=(cmake g++ make libeigen3-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
   python3 python3-sympy python3-jinja2 python3-numpy python3-pytest python3-matplotlib)
+# The sanitizer and fuzzing build (scripts/sanitize.sh, the "sanitize" CMake preset) needs clang;
+# the default build does not.
+if [ "${BACKSUB_SANITIZE:-0}" = 1 ]; then
+  BACKSUB_PACKAGES+=(clang-14 libclang-rt-14-dev)
+fi
 
 missing=()
 for pkg in "${BACKSUB_PACKAGES[@]}"; do

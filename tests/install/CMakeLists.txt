@@ -1,4 +1,12 @@
 # Installs backsub into a temporary prefix and builds examples/ against it, as a user would.
+if(BACKSUB_SANITIZE)
+  # The installed library would carry sanitizer references that a user's plain g++ build of the
+  # example cannot link; the default build runs this test.
+  add_test(NAME install.example COMMAND ${CMAKE_COMMAND} -E echo
+    "skipped: a BACKSUB_SANITIZE build is not installable; the default build runs this test")
+  set_tests_properties(install.example PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+  return()
+endif()
 add_test(NAME install.example
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}

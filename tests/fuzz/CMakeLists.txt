@@ -1,0 +1,23 @@
+# The scenario loader's fuzz target. Every build replays the regression corpus (corpus/: every
+# finding so far, and the hostile inputs of issue 17) and the shipped scenarios through it as a
+# plain program; BACKSUB_FUZZ (clang) also builds the libFuzzer binary and a bounded smoke run.
+
+add_executable(fuzz_replay replay_main.cpp fuzz_scenario_loader.cpp)
+target_link_libraries(fuzz_replay PRIVATE backsub::backsub)
+backsub_strict_warnings(fuzz_replay)
+add_test(NAME fuzz.replay_corpus
+  COMMAND fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus ${PROJECT_SOURCE_DIR}/scenarios)
+set_tests_properties(fuzz.replay_corpus PROPERTIES TIMEOUT 120)
+
+if(BACKSUB_FUZZ)
+  add_executable(fuzz_scenario_loader fuzz_scenario_loader.cpp)
+  target_link_libraries(fuzz_scenario_loader PRIVATE backsub::backsub)
+  target_link_options(fuzz_scenario_loader PRIVATE -fsanitize=fuzzer)
+  backsub_strict_warnings(fuzz_scenario_loader)
+  # Open-ended fuzzing is for people (README); CI gets a bounded run from the seeds.
+  add_test(NAME fuzz.smoke
+    COMMAND fuzz_scenario_loader -runs=20000 -max_len=8192 -timeout=10 -rss_limit_mb=2048
+            -dict=${CMAKE_CURRENT_SOURCE_DIR}/scenario.dict
+            ${CMAKE_CURRENT_SOURCE_DIR}/corpus ${PROJECT_SOURCE_DIR}/scenarios)
+  set_tests_properties(fuzz.smoke PROPERTIES TIMEOUT 600)
+endif()
