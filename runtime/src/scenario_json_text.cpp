@@ -71,53 +71,60 @@ bool markNonFinite(std::string_view text, std::string* out) {
   return changed;
 }
 
-// Tracks where the parser is, to name the path of a duplicated key.
-// Also bounds the nesting depth while parsing, before a hostile document costs anything.
-class DuplicateKeyCheck {
+// A first, SAX pass over the text that keeps no values: names the path of a duplicated key
+// (which the DOM parser silently resolves) and bounds the nesting depth before a hostile
+// document costs anything. nlohmann's callback parser would do both, but it rescans the parent
+// array at every object's end: quadratic in the number of effectors.
+class StructureCheck {
  public:
-  explicit DuplicateKeyCheck(std::string source) : source_(std::move(source)) {}
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start:
-        if (frames_.size() >= kMaxScenarioDepth) {
-          // A field path when there is one ("hub.mass[0][0]..."), else the document's name.
-          throw InputError((frames_.front().isObject ? "" : source_ + ": ") + path() +
-                           ": nests objects and arrays more than " +
-                           std::to_string(kMaxScenarioDepth) + " deep");
-        }
-        frames_.push_back(Frame{event == json::parse_event_t::object_start, {}, {}, 0});
-        break;
-      case json::parse_event_t::key: {
-        Frame& top = frames_.back();
-        top.key = parsed.get<std::string>();
-        if (!top.keys.insert(top.key).second) {
-          throw InputError(path() + ": duplicate field");
-        }
-        break;
-      }
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        frames_.pop_back();
-        valueDone();
-        break;
-      case json::parse_event_t::value:
-        valueDone();
-        break;
-    }
+  explicit StructureCheck(std::string source) : source_(std::move(source)) {}
+
+  bool null() { return valueDone(); }
+  bool boolean(bool) { return valueDone(); }
+  bool number_integer(json::number_integer_t) { return valueDone(); }
+  bool number_unsigned(json::number_unsigned_t) { return valueDone(); }
+  bool number_float(json::number_float_t, const json::string_t&) { return valueDone(); }
+  bool string(json::string_t&) { return valueDone(); }
+  bool binary(json::binary_t&) { return valueDone(); }
+  bool start_object(std::size_t) { return open(true); }
+  bool start_array(std::size_t) { return open(false); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool key(json::string_t& name) {
+    Frame& top = frames_.back();
+    top.key = name;
+    if (!top.keys.insert(name).second) throw InputError(path() + ": duplicate field");
     return true;
+  }
+  [[noreturn]] bool parse_error(std::size_t, const std::string&, const json::exception& e) {
+    throw e;  // reported by parseDocument like any parse error
   }
 
  private:
   struct Frame {
     bool isObject;
     std::set<std::string> keys;
-    std::string key;    // current key (objects)
-    std::size_t index;  // current element (arrays)
+    std::string key;        // current key (objects)
+    std::size_t index = 0;  // current element (arrays)
   };
 
-  void valueDone() {
+  bool open(bool isObject) {
+    if (frames_.size() >= kMaxScenarioDepth) {
+      // A field path when there is one ("hub.mass[0][0]..."), else the document's name.
+      throw InputError((frames_.front().isObject ? "" : source_ + ": ") + path() +
+                       ": nests objects and arrays more than " + std::to_string(kMaxScenarioDepth) +
+                       " deep");
+    }
+    frames_.push_back(Frame{isObject, {}, {}, 0});
+    return true;
+  }
+  bool close() {
+    frames_.pop_back();
+    return valueDone();
+  }
+  bool valueDone() {
     if (!frames_.empty() && !frames_.back().isObject) ++frames_.back().index;
+    return true;
   }
 
   std::string path() const {
@@ -157,7 +164,9 @@ json parseDocument(std::string_view text, const std::string& source) {
   std::string marked;
   const std::string_view input = markNonFinite(text, &marked) ? std::string_view(marked) : text;
   try {
-    return json::parse(input.begin(), input.end(), DuplicateKeyCheck{source});
+    StructureCheck check{source};
+    json::sax_parse(input.begin(), input.end(), &check);
+    return json::parse(input.begin(), input.end());
   } catch (const json::exception& e) {
     // nlohmann's message reads "[json.exception.parse_error.101] parse error at line 3, ...".
     std::string what = e.what();

@@ -79,7 +79,8 @@ struct Scenario {
 // (so /dev/zero or /dev/urandom are refused at once, by their NUL bytes, or after maxBytes);
 // the CLI takes another limit from the BACKSUB_MAX_SCENARIO_BYTES environment variable.
 inline constexpr std::size_t kMaxScenarioDepth = 16;
-inline constexpr std::size_t kDefaultMaxScenarioBytes = std::size_t{256} << 20;  // 256 MiB
+// Loading takes about 14 bytes of memory per byte of text (1.4 GB for a 100 MB file).
+inline constexpr std::size_t kDefaultMaxScenarioBytes = std::size_t{128} << 20;  // 128 MiB
 
 // Reads all of `in` as scenario text. Throws InputError naming `source` when the text is
 // longer than maxBytes or contains a NUL byte, or when reading fails.
