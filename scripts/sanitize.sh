@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the whole project with clang-14 under ASan + UBSan (float-cast-overflow included) and
 # the scenario loader's libFuzzer target, in build-sanitize/ (the "sanitize" CMake preset), and
-# runs the test suite there. Extra arguments go to ctest (e.g. -R 'cli\.|fuzz\.' for a subset).
+# runs the test suite there. Extra arguments go to ctest (e.g. -R 'cli\.|fuzz\.' for a subset);
+# BACKSUB_SANITIZE_TARGETS="a b" builds only those targets (what CI does, to bound its time).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 export BACKSUB_SANITIZE=1
@@ -10,7 +11,9 @@ cd "$here"
 log="$here/build-sanitize/build.log"
 mkdir -p "$here/build-sanitize"
 echo "backsub: sanitizer build in build-sanitize/ (log: build-sanitize/build.log)" >&2
-if ! { cmake --preset sanitize && cmake --build --preset sanitize; } >"$log" 2>&1; then
+targets=()
+for t in ${BACKSUB_SANITIZE_TARGETS:-}; do targets+=(--target "$t"); done
+if ! { cmake --preset sanitize && cmake --build --preset sanitize "${targets[@]}"; } >"$log" 2>&1; then
   tail -n 40 "$log" >&2
   echo "backsub: the sanitizer build failed; the whole log is in build-sanitize/build.log" >&2
   exit 1
