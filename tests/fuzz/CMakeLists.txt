@@ -14,10 +14,12 @@ if(BACKSUB_FUZZ)
   target_link_libraries(fuzz_scenario_loader PRIVATE backsub::backsub)
   target_link_options(fuzz_scenario_loader PRIVATE -fsanitize=fuzzer)
   backsub_strict_warnings(fuzz_scenario_loader)
-  # Open-ended fuzzing is for people (README); CI gets a bounded run from the seeds.
+  # Open-ended fuzzing is for people (README); CI gets a bounded run from the seeds. libFuzzer
+  # writes new inputs into the first folder: the build tree's, never the committed corpus.
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/smoke-corpus)
   add_test(NAME fuzz.smoke
     COMMAND fuzz_scenario_loader -runs=20000 -max_len=8192 -timeout=10 -rss_limit_mb=2048
-            -dict=${CMAKE_CURRENT_SOURCE_DIR}/scenario.dict
+            -dict=${CMAKE_CURRENT_SOURCE_DIR}/scenario.dict ${CMAKE_CURRENT_BINARY_DIR}/smoke-corpus
             ${CMAKE_CURRENT_SOURCE_DIR}/corpus ${PROJECT_SOURCE_DIR}/scenarios)
   set_tests_properties(fuzz.smoke PROPERTIES TIMEOUT 600)
 endif()
