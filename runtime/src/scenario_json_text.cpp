@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include <backsub/errors.h>
+#include <backsub/scenario.h>
 
 namespace backsub::detail {
 namespace {
@@ -30,8 +32,9 @@ bool isNonFiniteToken(const std::string& token) {
   return end == token.c_str() + token.size() && std::isinf(value);
 }
 
-// Replaces non-finite number tokens outside strings by the marker string. Returns false (and
-// leaves *out alone) when there is none, so parse errors keep the user's line and column.
+// Replaces non-finite number tokens outside strings by the marker string, and "-0" by "-0.0"
+// (the parser reads an integer -0 as +0). Returns false (and leaves *out alone) when there is
+// neither, so parse errors keep the user's line and column.
 bool markNonFinite(std::string_view text, std::string* out) {
   std::string result;
   result.reserve(text.size() + 32);
@@ -52,6 +55,9 @@ bool markNonFinite(std::string_view text, std::string* out) {
       if (isNonFiniteToken(token)) {
         result += "\"\\u0001non-finite number\"";
         changed = true;
+      } else if (token == "-0") {
+        result += "-0.0";
+        changed = true;
       } else {
         result += token;
       }
@@ -65,47 +71,60 @@ bool markNonFinite(std::string_view text, std::string* out) {
   return changed;
 }
 
-// Tracks where the parser is, to name the path of a duplicated key.
-class DuplicateKeyCheck {
+// A first, SAX pass over the text that keeps no values: names the path of a duplicated key
+// (which the DOM parser silently resolves) and bounds the nesting depth before a hostile
+// document costs anything. nlohmann's callback parser would do both, but it rescans the parent
+// array at every object's end: quadratic in the number of effectors.
+class StructureCheck {
  public:
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-        frames_.push_back(Frame{true, {}, {}, 0});
-        break;
-      case json::parse_event_t::array_start:
-        frames_.push_back(Frame{false, {}, {}, 0});
-        break;
-      case json::parse_event_t::key: {
-        Frame& top = frames_.back();
-        top.key = parsed.get<std::string>();
-        if (!top.keys.insert(top.key).second) {
-          throw InputError(path() + ": duplicate field");
-        }
-        break;
-      }
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        frames_.pop_back();
-        valueDone();
-        break;
-      case json::parse_event_t::value:
-        valueDone();
-        break;
-    }
+  explicit StructureCheck(std::string source) : source_(std::move(source)) {}
+
+  bool null() { return valueDone(); }
+  bool boolean(bool) { return valueDone(); }
+  bool number_integer(json::number_integer_t) { return valueDone(); }
+  bool number_unsigned(json::number_unsigned_t) { return valueDone(); }
+  bool number_float(json::number_float_t, const json::string_t&) { return valueDone(); }
+  bool string(json::string_t&) { return valueDone(); }
+  bool binary(json::binary_t&) { return valueDone(); }
+  bool start_object(std::size_t) { return open(true); }
+  bool start_array(std::size_t) { return open(false); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool key(json::string_t& name) {
+    Frame& top = frames_.back();
+    top.key = name;
+    if (!top.keys.insert(name).second) throw InputError(path() + ": duplicate field");
     return true;
+  }
+  [[noreturn]] bool parse_error(std::size_t, const std::string&, const json::exception& e) {
+    throw e;  // reported by parseDocument like any parse error
   }
 
  private:
   struct Frame {
     bool isObject;
     std::set<std::string> keys;
-    std::string key;    // current key (objects)
-    std::size_t index;  // current element (arrays)
+    std::string key;        // current key (objects)
+    std::size_t index = 0;  // current element (arrays)
   };
 
-  void valueDone() {
+  bool open(bool isObject) {
+    if (frames_.size() >= kMaxScenarioDepth) {
+      // A field path when there is one ("hub.mass[0][0]..."), else the document's name.
+      throw InputError((frames_.front().isObject ? "" : source_ + ": ") + path() +
+                       ": nests objects and arrays more than " + std::to_string(kMaxScenarioDepth) +
+                       " deep");
+    }
+    frames_.push_back(Frame{isObject, {}, {}, 0});
+    return true;
+  }
+  bool close() {
+    frames_.pop_back();
+    return valueDone();
+  }
+  bool valueDone() {
     if (!frames_.empty() && !frames_.back().isObject) ++frames_.back().index;
+    return true;
   }
 
   std::string path() const {
@@ -120,6 +139,7 @@ class DuplicateKeyCheck {
     return p;
   }
 
+  std::string source_;
   std::vector<Frame> frames_;
 };
 
@@ -136,10 +156,17 @@ json parseDocument(std::string_view text, const std::string& source) {
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
     throw InputError(source + ": empty scenario file");
   }
+  // The parser would stop at a NUL and ignore what follows; JSON text never contains one.
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
+    throw InputError(source + ": contains a NUL byte at offset " + std::to_string(nul) +
+                     " (not a JSON text file)");
+  }
   std::string marked;
   const std::string_view input = markNonFinite(text, &marked) ? std::string_view(marked) : text;
   try {
-    return json::parse(input.begin(), input.end(), DuplicateKeyCheck{});
+    StructureCheck check{source};
+    json::sax_parse(input.begin(), input.end(), &check);
+    return json::parse(input.begin(), input.end());
   } catch (const json::exception& e) {
     // nlohmann's message reads "[json.exception.parse_error.101] parse error at line 3, ...".
     std::string what = e.what();

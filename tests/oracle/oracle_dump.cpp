@@ -202,9 +202,9 @@ int run() {
   hs.omega_BN_B = vec3(field(hubJ, "omega_BN_B", "hub"), "hub.omega_BN_B");
   Eigen::VectorXd x = sc.layout().pack(hs);
   if (static_cast<std::size_t>(x.size()) != static_cast<std::size_t>(sc.layout().size())) {
-    throw std::runtime_error("packHubState size differs from stateSize()");
+    throw std::runtime_error("pack(hub) size differs from the layout size");
   }
-  // State layout (spacecraft.h): per effector its kNumCoords coordinates, then their rates.
+  // State layout (state_layout.h): per effector its kNumCoords coordinates, then their rates.
   backsub::forEachEffectorType([&](auto tag) {
     using E = typename decltype(tag)::Effector;
     const json& list = listOf(E::kListName);
