@@ -70,10 +70,8 @@ std::vector<std::string> csvColumns(const Model& model) {
   std::vector<std::string> columns{"t"};
   const std::vector<std::string> state = model.layout().stateNames();
   columns.insert(columns.end(), state.begin(), state.end());
-  for (const char* prefix : {"", "rotational_", "orbital_"}) {
-    columns.push_back(std::string(prefix) + (*prefix ? "energy" : "total_energy"));
-    for (int i = 0; i < 3; ++i) columns.push_back(std::string(prefix) + "H_N_" + std::to_string(i));
-  }
+  const auto& names = diagnosticColumnNames();
+  columns.insert(columns.end(), names.begin(), names.end());
   return columns;
 }
 
@@ -89,14 +87,7 @@ std::string csvRow(double t, const Eigen::VectorXd& x, const Diagnostics& d) {
   std::string line;
   appendNumber(&line, t);
   for (Eigen::Index i = 0; i < x.size(); ++i) appendNumber(&line, x(i));
-  const std::pair<double, const Vec3*> groups[] = {
-      {d.totalEnergy, &d.angularMomentum_N},
-      {d.rotationalEnergy, &d.rotationalAngularMomentum_N},
-      {d.orbitalEnergy, &d.orbitalAngularMomentum_N}};
-  for (const auto& [energy, h] : groups) {
-    appendNumber(&line, energy);
-    for (int i = 0; i < 3; ++i) appendNumber(&line, (*h)(i));
-  }
+  for (double v : diagnosticColumns(d)) appendNumber(&line, v);
   line.push_back('\n');
   return line;
 }

@@ -76,4 +76,20 @@ Diagnostics diagnostics(const Model& model, const Eigen::VectorXd& x) {
   return d;
 }
 
+const std::array<const char*, kNumDiagnosticColumns>& diagnosticColumnNames() {
+  static const std::array<const char*, kNumDiagnosticColumns> names{
+      "total_energy",      "H_N_0",            "H_N_1",            "H_N_2",
+      "rotational_energy", "rotational_H_N_0", "rotational_H_N_1", "rotational_H_N_2",
+      "orbital_energy",    "orbital_H_N_0",    "orbital_H_N_1",    "orbital_H_N_2"};
+  return names;
+}
+
+std::array<double, kNumDiagnosticColumns> diagnosticColumns(const Diagnostics& d) {
+  const Vec3& h = d.angularMomentum_N;
+  const Vec3& hRot = d.rotationalAngularMomentum_N;
+  const Vec3& hOrb = d.orbitalAngularMomentum_N;
+  return {d.totalEnergy,      h(0),    h(1),    h(2),    d.rotationalEnergy, hRot(0),
+          hRot(1),            hRot(2), d.orbitalEnergy, hOrb(0), hOrb(1),  hOrb(2)};
+}
+
 }  // namespace backsub

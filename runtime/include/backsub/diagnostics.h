@@ -2,6 +2,7 @@
 // Conserved quantities of a state (docs/conventions.md), N components.
 
 #include <Eigen/Core>
+#include <array>
 
 #include <backsub/model.h>
 
@@ -22,5 +23,12 @@ struct Diagnostics {
 
 // Throws std::invalid_argument when x does not have model.layout().size() elements.
 Diagnostics diagnostics(const Model& model, const Eigen::VectorXd& x);
+
+// The conserved quantities a time history records after the state, as named columns (the CSV
+// of `backsub simulate --out`, the Python package's diagnostics): "total_energy", "H_N_0..2",
+// then the same with the prefixes "rotational_" and "orbital_".
+inline constexpr int kNumDiagnosticColumns = 12;
+const std::array<const char*, kNumDiagnosticColumns>& diagnosticColumnNames();
+std::array<double, kNumDiagnosticColumns> diagnosticColumns(const Diagnostics& d);
 
 }  // namespace backsub

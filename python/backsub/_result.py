@@ -1,0 +1,49 @@
+"""Result: a simulation's times, states and diagnostics as NumPy views of the C++ buffers."""
+
+from . import _core
+
+
+class Result:
+    """t (outputs,), states (outputs, state size), diagnostics (outputs, 12): read-only views
+    of the run's C++ buffers, which stay alive as long as any of them. Columns are named by
+    state_names and diagnostic_names; result["omega_BN_B_2"] is one column."""
+
+    def __init__(self, history, state_names):
+        self._history = history
+        self.t = history.t
+        self.states = history.states
+        self.diagnostics = history.diagnostics
+        self.state_names = list(state_names)
+        self.diagnostic_names = _core.diagnostic_names()
+        self.steps = history.steps
+        self.derivative_calls = history.derivative_calls
+        self.wall_interval = history.wall_interval
+
+    @property
+    def columns(self):
+        """Every column name, in the order of the CLI's history CSV (t, states, diagnostics)."""
+        return ["t"] + self.state_names + self.diagnostic_names
+
+    def __getitem__(self, name):
+        """One column by name (a view)."""
+        if name == "t":
+            return self.t
+        if name in self.state_names:
+            return self.states[:, self.state_names.index(name)]
+        if name in self.diagnostic_names:
+            return self.diagnostics[:, self.diagnostic_names.index(name)]
+        raise KeyError(name)
+
+    def to_pandas(self):
+        """A pandas DataFrame with the CLI CSV's columns, indexed by t."""
+        import numpy as np
+        import pandas as pd
+        data = np.hstack([self.states, self.diagnostics])
+        return pd.DataFrame(data, index=pd.Index(self.t, name="t"),
+                            columns=self.state_names + self.diagnostic_names)
+
+    def plot(self, path=None):
+        """Hub attitude and rates, every effector coordinate and the conservation drift; saves to
+        `path` when given. Returns the matplotlib Figure."""
+        from .plot import plot_columns
+        return plot_columns({name: self[name] for name in self.columns}, path)

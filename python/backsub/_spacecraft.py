@@ -1,0 +1,138 @@
+"""Spacecraft: a scenario (the file format's dict) and the validated C++ model built from it."""
+
+import copy
+import json
+
+import numpy as np
+
+from . import _core
+from ._core import InputError
+from ._result import Result
+
+
+def _plain(value):
+    """NumPy values as JSON: arrays as nested lists, scalars as Python numbers."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"{type(value).__name__} is not a number, vector or matrix")
+
+
+def _types_by_name():
+    return {t["type_name"]: t for t in _core.effector_types()}
+
+
+class Spacecraft:
+    """A rigid hub with effectors, built in code or from a scenario.
+
+    Spacecraft(**hub) takes the scenario file's hub fields (mass, r_BcB_B, I_Bc_B and the initial
+    r_BN_N, v_BN_N, sigma_BN, omega_BN_B, which default to zero). Every change is validated at
+    once: a bad value raises InputError naming the field and leaves the spacecraft unchanged.
+    """
+
+    def __init__(self, **hub):
+        states = {name: [0.0, 0.0, 0.0] for name in _core.hub_fields()["states"]}
+        self._set({"hub": {**states, **hub}})
+
+    @classmethod
+    def _from_system(cls, system):
+        sc = cls.__new__(cls)
+        sc._system = system
+        sc._scenario = json.loads(system.to_json())
+        return sc
+
+    def _set(self, scenario):
+        """Validates `scenario` through the C++ parser (the CLI's messages), then adopts it."""
+        system = _core.System.from_json(json.dumps(scenario, default=_plain))
+        self._system, self._scenario = system, scenario
+
+    def add(self, type_name, **params):
+        """Adds an effector of a registered type (see effector_types()) and returns its index in
+        its type's list. Parameters are the scenario file's names; the initial coordinates and
+        rates (e.g. theta, theta_dot) default to zero."""
+        types = _types_by_name()
+        if type_name not in types:
+            raise InputError(f"add: unknown effector type '{type_name}' "
+                             f"(expected one of: {', '.join(sorted(types))})")
+        t = types[type_name]
+        entry = {c: 0.0 for name in t["coordinates"] for c in (name, name + "_dot")}
+        entry.update(params)
+        scenario = copy.deepcopy(self._scenario)
+        scenario.setdefault(t["list_name"], []).append(entry)
+        self._set(scenario)
+        return len(scenario[t["list_name"]]) - 1
+
+    def set_external(self, force_B=(0.0, 0.0, 0.0), torque_B=(0.0, 0.0, 0.0)):
+        """Constant force through B and torque about B, B components (N, N m)."""
+        self._set({**self._scenario, "external": {"force_B": force_B, "torque_B": torque_B}})
+
+    def set_gravity(self, mu):
+        """Point-mass gravity of parameter mu (m^3/s^2) at N; 0 turns it off."""
+        self._set({**self._scenario, "gravity": {"mu": mu}})
+
+    def set_simulation(self, **settings):
+        """The scenario's simulation section: integrator, dt, duration, output_every, rel_tol, abs_tol."""
+        merged = {**self._scenario.get("simulation", {}), **settings}
+        self._set({**self._scenario, "simulation": merged})
+
+    def to_dict(self):
+        """The scenario as the file format's dict (a copy)."""
+        return copy.deepcopy(self._scenario)
+
+    def to_json(self):
+        """The scenario file's text; numbers round-trip exactly."""
+        return self._system.to_json()
+
+    @property
+    def state_size(self):
+        """Length of the state vector."""
+        return self._system.state_size
+
+    @property
+    def state_names(self):
+        """A name for every state entry (the CLI's CSV column names)."""
+        return self._system.state_names
+
+    @property
+    def layout(self):
+        """Named slices of the state vector: x[sc.layout["omega_BN_B"]], x[sc.layout["hinged_rigid_bodies_0_theta"]]."""
+        return self._system.layout
+
+    def initial_state(self):
+        """The scenario's initial state vector."""
+        return self._system.initial_state()
+
+    def derivatives(self, x=None, method="backsub"):
+        """dx/dt at state x (default: the initial state) by `method` (see methods())."""
+        return self._system.derivatives(self.initial_state() if x is None else x, method)
+
+    def mass_matrix(self, x=None):
+        """(M, f) of the full system M a = f at state x, a = [rDDot_BN_B; omegaDot_BN_B; qDDot]."""
+        return self._system.mass_matrix(self.initial_state() if x is None else x)
+
+    def diagnostics(self, x=None):
+        """Energy, momenta, mass and center of mass of state x, as a dict (N components)."""
+        return self._system.diagnostics(self.initial_state() if x is None else x)
+
+    def simulate(self, duration=None, dt=None, output_every=None, method="backsub",
+                 integrator=None, rel_tol=None, abs_tol=None, x0=None):
+        """Integrates from x0 (default: the initial state); settings left as None come from the
+        scenario's simulation section. The GIL is released while it runs; Ctrl-C stops it at the
+        next output and raises KeyboardInterrupt. Returns a Result."""
+        history = self._system.simulate(duration, dt, output_every, method, integrator,
+                                        rel_tol, abs_tol, x0)
+        return Result(history, self.state_names)
+
+
+def load(path):
+    """A Spacecraft from a scenario file."""
+    return Spacecraft._from_system(_core.System.load(str(path)))
+
+
+def from_dict(scenario):
+    """A Spacecraft from a scenario dict (the file format)."""
+    sc = Spacecraft.__new__(Spacecraft)
+    sc._set(copy.deepcopy(scenario))
+    return sc
+

@@ -1,0 +1,18 @@
+# The Python package through pytest, importing it from the build tree (PYTHONPATH=build/python).
+#   python.api      derivatives and simulate against the CLI to the bit, closed forms
+#   python.errors   bad input raises InputError with the CLI's message
+#   python.threads  the GIL is released (two runs overlap in time), Ctrl-C stops a run
+#   python.memory   refcounts and memory flat over 10,000 calls
+#   python.stub     the generated .pyi matches the module
+#   python.plot     plots render to a non-trivial image
+if(NOT TARGET backsub_python OR NOT TARGET backsub_cli)
+  return()
+endif()
+foreach(name api errors threads memory stub plot)
+  add_test(NAME python.${name}
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
+            BACKSUB_CLI=$<TARGET_FILE:backsub_cli> BACKSUB_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios
+            MPLBACKEND=Agg
+            ${BACKSUB_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
+  set_tests_properties(python.${name} PROPERTIES TIMEOUT 300 LABELS python)
+endforeach()

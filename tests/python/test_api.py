@@ -1,0 +1,138 @@
+"""The Python package against the CLI, bit for bit, and against closed forms."""
+
+import json
+
+import numpy as np
+import pytest
+
+import backsub
+from conftest import SCENARIOS, run_cli
+
+
+def test_every_scenario_file_is_tested():
+    assert len(SCENARIOS) >= 10
+
+
+@pytest.mark.parametrize("method", backsub.methods())
+def test_derivatives_equal_the_cli_to_the_bit(scenario_path, method):
+    _, out, _ = run_cli("derivatives", scenario_path, "--method", method)
+    cli = json.loads(out)  # %.17g: every double read back exactly
+    sc = backsub.load(scenario_path)
+    xdot = sc.derivatives(sc.initial_state(), method=method)
+    names = sc.state_names
+    expected = {"v_BN_N": cli["hub"]["rDDot_BN_N"], "omega_BN_B": cli["hub"]["omegaDot_BN_B"]}
+    for key, value in expected.items():
+        assert xdot[sc.layout[key]].tolist() == value, key
+    compared = 6
+    for t in backsub.effector_types():
+        for i, effector in enumerate(cli[t["list_name"]]):
+            for c in t["coordinates"]:
+                rate = f"{t['list_name']}_{i}_{c}_dot"
+                assert xdot[sc.layout[rate]].tolist() == [effector[c + "_ddot"]], rate
+                compared += 1
+    assert compared == 6 + sum(n.endswith("_dot") for n in names)
+
+
+def read_history(path):
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+        rows = [[float(v) for v in line.split(",")] for line in f]
+    return header, np.array(rows)
+
+
+def test_simulate_equals_the_cli_history(scenario_path, tmp_path):
+    csv = tmp_path / "history.csv"
+    run_cli("simulate", scenario_path, "--out", str(csv))
+    header, cli = read_history(csv)
+    result = backsub.load(scenario_path).simulate()
+    assert result.columns == header
+    mine = np.column_stack([result.t, result.states, result.diagnostics])
+    assert mine.shape == cli.shape
+    assert np.array_equal(mine, cli)  # shortest round-trip CSV: exact
+
+
+def test_result_arrays_are_read_only_views_that_keep_the_buffers_alive():
+    result = backsub.load(SCENARIOS[0]).simulate(duration=0.5)
+    states, t = result.states, result.t
+    expected = states.copy()
+    assert not states.flags.owndata and not states.flags.writeable and states.base is not None
+    del result
+    import gc
+    gc.collect()
+    _ = [np.ones(1000) for _ in range(100)]  # reuse freed memory, if any had been freed
+    assert np.array_equal(states, expected) and t[0] == 0
+    with pytest.raises(ValueError):
+        states[0, 0] = 1.0
+
+
+def test_to_pandas_has_the_csv_columns_indexed_by_time():
+    result = backsub.load(SCENARIOS[0]).simulate(duration=0.2)
+    df = result.to_pandas()
+    assert list(df.columns) == result.columns[1:]
+    assert np.array_equal(df.index.to_numpy(), result.t)
+    assert np.array_equal(df["total_energy"].to_numpy(), result["total_energy"])
+    assert np.array_equal(df["omega_BN_B_1"].to_numpy(), result.states[:, 10])
+
+
+HUB = dict(mass=750.0, r_BcB_B=[0.2, -0.1, 0.3], I_Bc_B=[[900, 12, -8], [12, 800, 15], [-8, 15, 600]])
+
+
+def cross(v):
+    return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+
+
+def test_hub_only_mass_matrix_and_diagnostics_match_the_rigid_body_closed_form():
+    omega = np.array([0.05, -0.04, 0.03])
+    sc = backsub.Spacecraft(**HUB, omega_BN_B=omega)
+    m, c, I_c = HUB["mass"], np.array(HUB["r_BcB_B"]), np.array(HUB["I_Bc_B"], float)
+    I_B = I_c + m * (c @ c * np.eye(3) - np.outer(c, c))  # parallel axis
+    M, f = sc.mass_matrix()
+    expected = np.block([[m * np.eye(3), -m * cross(c)], [m * cross(c), I_B]])
+    np.testing.assert_allclose(M, expected, rtol=1e-14, atol=1e-12)
+    # f: the centripetal and gyroscopic terms -m w x (w x c) and -w x I_B w.
+    np.testing.assert_allclose(f, np.concatenate([-m * np.cross(omega, np.cross(omega, c)),
+                                                   -np.cross(omega, I_B @ omega)]), rtol=1e-13, atol=1e-15)
+    d = sc.diagnostics()
+    assert d["mass"] == m
+    assert d["total_energy"] == pytest.approx(0.5 * omega @ I_B @ omega, rel=1e-14)
+    np.testing.assert_allclose(d["angular_momentum_N"], I_B @ omega, rtol=1e-14)  # sigma = 0: N = B
+
+
+def test_add_builds_the_same_system_as_the_scenario_file():
+    """Every type's parameters go through add() by their scenario-file names."""
+    path = [p for p in SCENARIOS if p.endswith("every_type.json")][0]
+    scenario = json.load(open(path))
+    hub = scenario["hub"]
+    sc = backsub.Spacecraft(**hub)
+    added = 0
+    for t in backsub.effector_types():
+        for i, entry in enumerate(scenario.get(t["list_name"], [])):
+            assert sc.add(t["type_name"], **entry) == i
+            added += 1
+    assert added >= len(backsub.effector_types())
+    for key in ("external", "gravity"):
+        if key in scenario:
+            getattr(sc, "set_" + key)(**scenario[key])
+    reference = backsub.load(path)
+    x = reference.initial_state()
+    assert np.array_equal(sc.initial_state(), x)
+    assert np.array_equal(sc.derivatives(x), reference.derivatives(x))
+
+
+def test_layout_names_every_state_entry_once():
+    sc = backsub.load([p for p in SCENARIOS if p.endswith("every_type.json")][0])
+    covered = np.zeros(sc.state_size, int)
+    for s in sc.layout.values():
+        covered[s] += 1
+    assert covered.tolist() == [1] * sc.state_size
+    for name, s in sc.layout.items():
+        if s.stop - s.start == 1:
+            assert sc.state_names[s.start] == name
+
+
+def test_numpy_input_of_other_dtypes_and_layouts():
+    sc = backsub.load(SCENARIOS[0])
+    x = sc.initial_state()
+    strided = np.repeat(x, 2)[::2]
+    assert np.array_equal(sc.derivatives(strided), sc.derivatives(x))
+    assert np.array_equal(sc.derivatives(x.tolist()), sc.derivatives(x))

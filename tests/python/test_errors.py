@@ -1,0 +1,79 @@
+"""Bad input raises backsub.InputError (a ValueError) with exactly the CLI's one-line message."""
+
+import copy
+import json
+
+import numpy as np
+import pytest
+
+import backsub
+from conftest import SCENARIOS, cli_error, write_json
+
+GOOD = json.load(open([p for p in SCENARIOS if p.endswith("every_type.json")][0]))
+
+
+def broken(edit):
+    scenario = copy.deepcopy(GOOD)
+    edit(scenario)
+    return scenario
+
+
+CASES = {
+    "negative_mass": lambda s: s["hinged_rigid_bodies"][1].update(mass=-1),
+    "not_a_rotation": lambda s: s["dual_hinged_rigid_bodies"][0].update(dcm_HB=[[1, 0, 0], [0, 1, 0], [0, 0, 2]]),
+    "unknown_field": lambda s: s["spinning_bodies"][0].update(spin=1),
+    "missing_field": lambda s: s["translating_bodies"][1].pop("k"),
+    "bad_hub_inertia": lambda s: s["hub"].update(I_Bc_B=[[1, 0, 0], [0, 1, 0], [0, 0, 5]]),
+    "vector_of_two": lambda s: s["hub"].update(r_BcB_B=[1, 2]),
+    "negative_dt": lambda s: s["simulation"].update(dt=-0.1),
+    "unknown_section": lambda s: s.update(solar_sails=[]),
+}
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_from_dict_and_load_raise_the_cli_message(case, tmp_path):
+    scenario = broken(CASES[case])
+    path = write_json(tmp_path / "bad.json", scenario)
+    expected = cli_error("validate", path) if case != "negative_dt" else cli_error("simulate", path)
+    with pytest.raises(backsub.InputError) as from_file:
+        sc = backsub.load(path)
+        sc.simulate()  # settings are checked when a run starts, as in the CLI
+    assert str(from_file.value) == expected
+    with pytest.raises(ValueError) as from_dict:  # InputError is a ValueError
+        backsub.from_dict(scenario).simulate()
+    assert str(from_dict.value) == expected
+    assert isinstance(from_dict.value, backsub.InputError)
+
+
+def test_add_raises_the_message_of_the_equivalent_file_and_changes_nothing(tmp_path):
+    sc = backsub.Spacecraft(**GOOD["hub"])
+    sc.add("hinged_rigid_body", **GOOD["hinged_rigid_bodies"][0])
+    before = sc.to_dict()
+    bad = dict(GOOD["hinged_rigid_bodies"][1], d=0)
+    with pytest.raises(backsub.InputError) as e:
+        sc.add("hinged_rigid_body", **bad)
+    file = dict(before, hinged_rigid_bodies=before["hinged_rigid_bodies"] + [bad])
+    assert str(e.value) == cli_error("validate", write_json(tmp_path / "bad.json", file))
+    assert str(e.value).startswith("hinged_rigid_bodies[1].d: ")
+    assert sc.to_dict() == before and sc.state_size == backsub.from_dict(before).state_size
+
+
+def test_unknown_type_method_and_state_shape_name_the_argument():
+    sc = backsub.load([p for p in SCENARIOS if p.endswith("one_panel.json")][0])
+    with pytest.raises(backsub.InputError, match=r"^add: unknown effector type 'solar_sail' \(expected one of: "):
+        sc.add("solar_sail", mass=1)
+    with pytest.raises(backsub.InputError, match=r"^method: unknown method 'qr' \(expected backsub, "):
+        sc.derivatives(method="qr")
+    with pytest.raises(backsub.InputError, match=rf"^x: must have shape \({sc.state_size},\), has \(3\)$"):
+        sc.derivatives(np.zeros(3))
+    with pytest.raises(backsub.InputError, match=r"^integrator: unknown integrator 'euler'"):
+        sc.simulate(integrator="euler")
+    with pytest.raises(backsub.InputError, match=r"^simulation.duration: must be >= 0, is -1$"):
+        sc.simulate(duration=-1)
+
+
+def test_missing_file_raises_the_cli_message(tmp_path):
+    path = str(tmp_path / "none.json")
+    with pytest.raises(backsub.InputError) as e:
+        backsub.load(path)
+    assert str(e.value) == cli_error("validate", path)

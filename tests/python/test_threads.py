@@ -1,0 +1,81 @@
+"""The GIL is released during integration, and Ctrl-C stops a long run cleanly."""
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+
+import backsub
+from conftest import SCENARIOS
+
+DEFAULT = [p for p in SCENARIOS if p.endswith("default.json")][0]
+
+
+def test_two_simulations_on_two_threads_overlap_in_time():
+    sc = backsub.load(DEFAULT)
+    results = [None, None]
+    barrier = threading.Barrier(2)
+
+    def run(i):
+        barrier.wait()
+        results[i] = sc.simulate(duration=200.0, output_every=100)  # ~0.1 s alone
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    (a0, a1), (b0, b1) = (r.wall_interval for r in results)
+    # Both intervals are measured inside the GIL-free region: holding the GIL would serialize them.
+    overlap = min(a1, b1) - max(a0, b0)
+    assert overlap > 0.5 * min(a1 - a0, b1 - b0), (results[0].wall_interval, results[1].wall_interval)
+    assert (results[0].states == results[1].states).all()
+
+
+def test_the_main_thread_runs_python_while_a_simulation_runs():
+    sc = backsub.load(DEFAULT)
+    done = threading.Event()
+    ticks_during = []
+
+    def run():
+        r = sc.simulate(duration=300.0, output_every=1000)
+        ticks_during.append(r.wall_interval)
+        done.set()
+
+    worker = threading.Thread(target=run)
+    worker.start()
+    ticks = []
+    while not done.is_set():
+        ticks.append(time.monotonic())
+        time.sleep(0.001)
+    worker.join()
+    start, end = ticks_during[0]
+    inside = [t for t in ticks if start < t < end]
+    assert len(inside) >= 10, (len(inside), end - start)
+
+
+def test_ctrl_c_interrupts_a_long_run_with_keyboard_interrupt():
+    script = textwrap.dedent(f"""
+        import sys, time, backsub
+        sc = backsub.load({DEFAULT!r})
+        print("started", flush=True)
+        t0 = time.monotonic()
+        try:
+            sc.simulate(duration=1e6, output_every=10)   # hours of work
+        except KeyboardInterrupt:
+            print(f"interrupted after {{time.monotonic() - t0:.3f}} s", flush=True)
+            sys.exit(0)
+        sys.exit(3)
+    """)
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=os.environ)
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(0.5)
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=30)
+    assert p.returncode == 0, out
+    assert out.startswith("interrupted after"), out
+    assert time.monotonic() - sent < 5
