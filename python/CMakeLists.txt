@@ -27,12 +27,15 @@ foreach(src IN LISTS BACKSUB_PYTHON_SOURCES)
   configure_file("${src}" "${BACKSUB_PYTHON_PACKAGE_DIR}/${name}" COPYONLY)
 endforeach()
 
-# The .pyi stub, generated from the built module's registry (backsub/_stubgen.py).
-add_custom_command(TARGET backsub_python POST_BUILD
+# The .pyi stub, generated from the built module's registry and the package (backsub/_stubgen.py).
+set(BACKSUB_PYTHON_STUB "${BACKSUB_PYTHON_PACKAGE_DIR}/__init__.pyi")
+add_custom_command(OUTPUT "${BACKSUB_PYTHON_STUB}"
   COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
-          ${BACKSUB_PYTHON} -m backsub._stubgen --out ${BACKSUB_PYTHON_PACKAGE_DIR}/__init__.pyi
+          ${BACKSUB_PYTHON} -m backsub._stubgen --out "${BACKSUB_PYTHON_STUB}"
+  DEPENDS backsub_python ${BACKSUB_PYTHON_SOURCES}
   COMMENT "Generating backsub/__init__.pyi from the registry"
   VERBATIM)
+add_custom_target(backsub_python_stub ALL DEPENDS "${BACKSUB_PYTHON_STUB}")
 
 # Installed under the prefix's site-packages path (relative, so the tree stays relocatable).
 if(NOT BACKSUB_PYTHON_INSTALL_DIR)
@@ -43,5 +46,5 @@ if(NOT BACKSUB_PYTHON_INSTALL_DIR)
       "Where `cmake --install` puts the backsub Python package, relative to the prefix")
 endif()
 install(TARGETS backsub_python LIBRARY DESTINATION "${BACKSUB_PYTHON_INSTALL_DIR}/backsub")
-install(FILES ${BACKSUB_PYTHON_SOURCES} "${BACKSUB_PYTHON_PACKAGE_DIR}/__init__.pyi"
+install(FILES ${BACKSUB_PYTHON_SOURCES} "${BACKSUB_PYTHON_STUB}"
   DESTINATION "${BACKSUB_PYTHON_INSTALL_DIR}/backsub")

@@ -9,6 +9,7 @@ class Result:
     state_names and diagnostic_names; result["omega_BN_B_2"] is one column."""
 
     def __init__(self, history, state_names):
+        """Made by Spacecraft.simulate() from the C++ run's history; not constructed directly."""
         self._history = history
         self.t = history.t
         self.states = history.states

@@ -52,15 +52,15 @@ py::list paramList() {
     if constexpr (std::is_arithmetic_v<V>) {
       shape = py::tuple();
     } else if constexpr (V::ColsAtCompileTime == 1) {
-      shape = py::make_tuple(V::RowsAtCompileTime);
+      shape = py::make_tuple(int{V::RowsAtCompileTime});
     } else {
-      shape = py::make_tuple(V::RowsAtCompileTime, V::ColsAtCompileTime);
+      shape = py::make_tuple(int{V::RowsAtCompileTime}, int{V::ColsAtCompileTime});
     }
     py::dict p;
     p["name"] = name;
     p["shape"] = shape;
     p["rule"] = ruleName(rule);
-    p["role"] = roles.contains(name) ? roles[name] : py::str("");
+    p["role"] = roles.contains(name) ? py::object(roles[name]) : py::object(py::str(""));
     out.append(p);
   });
   return out;

@@ -14,7 +14,7 @@ endfunction()
 run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
 
 # Relocatable: nothing in the install tree may point into the build or source folder.
-file(GLOB_RECURSE installed "${prefix}/*.cmake" "${prefix}/*.h")
+file(GLOB_RECURSE installed "${prefix}/*.cmake" "${prefix}/*.h" "${prefix}/*.py" "${prefix}/*.pyi")
 foreach(f IN LISTS installed)
   file(READ "${f}" text)
   foreach(forbidden "${BUILD_DIR}" "${SOURCE_DIR}")
@@ -40,6 +40,25 @@ endif()
 string(REGEX MATCH "relative difference ([0-9.e+-]+)" _ "${run_output}")
 if(NOT CMAKE_MATCH_1 OR CMAKE_MATCH_1 GREATER 1e-10)
   message(FATAL_ERROR "back-substitution and QR disagree: ${CMAKE_MATCH_1}")
+endif()
+
+# The Python package from the moved prefix's site-packages path, with no build tree in sight.
+if(PYTHON_INSTALL_DIR)
+  set(pydir "${WORK_DIR}/moved-prefix/${PYTHON_INSTALL_DIR}")
+  run(${CMAKE_COMMAND} -E env PYTHONPATH=${pydir} PYTHONDONTWRITEBYTECODE=1 ${PYTHON} -c
+      "import backsub, numpy as np, os; sc = backsub.load('${SCENARIO}'); x = sc.initial_state(); \
+a, b = sc.derivatives(x), sc.derivatives(x, method='householder-qr'); \
+print(os.path.dirname(backsub.__file__)); print(float(np.max(np.abs(a - b))))")
+  string(REGEX MATCH "^([^\n]*)\n([^\n]*)" _ "${run_output}")
+  if(NOT CMAKE_MATCH_1 STREQUAL "${pydir}/backsub")
+    message(FATAL_ERROR "backsub was imported from '${CMAKE_MATCH_1}', not the moved prefix ${pydir}")
+  endif()
+  if(NOT EXISTS "${pydir}/backsub/__init__.pyi")
+    message(FATAL_ERROR "the .pyi stub is not installed")
+  endif()
+  if(CMAKE_MATCH_2 GREATER 1e-12)
+    message(FATAL_ERROR "Python: back-substitution and QR disagree by ${CMAKE_MATCH_2}")
+  endif()
 endif()
 
 # add_subdirectory of the source tree, as a vendored dependency; tests, benchmarks and the CLI

@@ -136,3 +136,17 @@ def test_numpy_input_of_other_dtypes_and_layouts():
     strided = np.repeat(x, 2)[::2]
     assert np.array_equal(sc.derivatives(strided), sc.derivatives(x))
     assert np.array_equal(sc.derivatives(x.tolist()), sc.derivatives(x))
+
+
+def test_the_readme_example_runs(tmp_path):
+    import os
+    import re
+    import subprocess
+    import sys
+    readme = open(os.path.join(os.environ["BACKSUB_SCENARIOS"], "..", "README.md")).read()
+    block = re.search(r"## Use it from Python.*?```python\n(.*?)```", readme, re.S).group(1)
+    p = subprocess.run([sys.executable, "-c", block], cwd=tmp_path, capture_output=True, text=True,
+                       timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip().splitlines()[-1] == "hinged_rigid_bodies[1].mass: must be > 0, is -1"
+    assert (tmp_path / "run.png").stat().st_size > 10_000

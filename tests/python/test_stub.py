@@ -57,7 +57,9 @@ def test_python_signatures_match_the_stub():
     for fn in cls.body:
         if isinstance(fn, ast.FunctionDef) and fn.name not in ("add", "__init__") and not fn.decorator_list:
             expected = list(inspect.signature(getattr(backsub.Spacecraft, fn.name)).parameters)
-            assert [a.arg for a in fn.args.args] == expected, fn.name
+            stubbed = [a.arg for a in fn.args.args + fn.args.kwonlyargs]
+            stubbed += [fn.args.kwarg.arg] if fn.args.kwarg else []
+            assert stubbed == expected, fn.name
     for name in ("load", "from_dict"):
         assert [a.arg for a in top[name].args.args] == list(inspect.signature(getattr(backsub, name)).parameters)
 
