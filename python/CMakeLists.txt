@@ -22,9 +22,11 @@ backsub_strict_warnings(backsub_python)
 
 # The pure-Python sources, copied (re-copied when they change) next to the extension.
 file(GLOB BACKSUB_PYTHON_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/backsub/*.py")
+set(BACKSUB_PYTHON_COPIES "")
 foreach(src IN LISTS BACKSUB_PYTHON_SOURCES)
   get_filename_component(name "${src}" NAME)
   configure_file("${src}" "${BACKSUB_PYTHON_PACKAGE_DIR}/${name}" COPYONLY)
+  list(APPEND BACKSUB_PYTHON_COPIES "${BACKSUB_PYTHON_PACKAGE_DIR}/${name}")
 endforeach()
 
 # The .pyi stub, generated from the built module's registry and the package (backsub/_stubgen.py).
@@ -32,7 +34,7 @@ set(BACKSUB_PYTHON_STUB "${BACKSUB_PYTHON_PACKAGE_DIR}/__init__.pyi")
 add_custom_command(OUTPUT "${BACKSUB_PYTHON_STUB}"
   COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
           ${BACKSUB_PYTHON} -m backsub._stubgen --out "${BACKSUB_PYTHON_STUB}"
-  DEPENDS backsub_python ${BACKSUB_PYTHON_SOURCES}
+  DEPENDS backsub_python ${BACKSUB_PYTHON_COPIES}
   COMMENT "Generating backsub/__init__.pyi from the registry"
   VERBATIM)
 add_custom_target(backsub_python_stub ALL DEPENDS "${BACKSUB_PYTHON_STUB}")

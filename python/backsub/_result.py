@@ -1,5 +1,12 @@
 """Result: a simulation's times, states and diagnostics as NumPy views of the C++ buffers."""
 
+from __future__ import annotations
+
+import os
+from typing import Any, Optional, Union
+
+from numpy import ndarray as Array
+
 from . import _core
 
 
@@ -8,7 +15,7 @@ class Result:
     of the run's C++ buffers, which stay alive as long as any of them. Columns are named by
     state_names and diagnostic_names; result["omega_BN_B_2"] is one column."""
 
-    def __init__(self, history, state_names):
+    def __init__(self, history: Any, state_names: list[str]) -> None:
         """Made by Spacecraft.simulate() from the C++ run's history; not constructed directly."""
         self._history = history
         self.t = history.t
@@ -21,11 +28,11 @@ class Result:
         self.wall_interval = history.wall_interval
 
     @property
-    def columns(self):
+    def columns(self) -> list[str]:
         """Every column name, in the order of the CLI's history CSV (t, states, diagnostics)."""
         return ["t"] + self.state_names + self.diagnostic_names
 
-    def __getitem__(self, name):
+    def __getitem__(self, name: str) -> Array:
         """One column by name (a view)."""
         if name == "t":
             return self.t
@@ -35,7 +42,7 @@ class Result:
             return self.diagnostics[:, self.diagnostic_names.index(name)]
         raise KeyError(name)
 
-    def to_pandas(self):
+    def to_pandas(self) -> "pandas.DataFrame":
         """A pandas DataFrame with the CLI CSV's columns, indexed by t."""
         import numpy as np
         import pandas as pd
@@ -43,7 +50,7 @@ class Result:
         return pd.DataFrame(data, index=pd.Index(self.t, name="t"),
                             columns=self.state_names + self.diagnostic_names)
 
-    def plot(self, path=None):
+    def plot(self, path: Optional[Union[str, os.PathLike]] = None) -> "matplotlib.figure.Figure":
         """Hub attitude and rates, every effector coordinate and the conservation drift; saves to
         `path` when given. Returns the matplotlib Figure."""
         from .plot import plot_columns

@@ -1,13 +1,21 @@
 """Spacecraft: a scenario (the file format's dict) and the validated C++ model built from it."""
 
+from __future__ import annotations
+
 import copy
 import json
+import os
+from typing import Any, Optional, Sequence, Union
 
 import numpy as np
 
 from . import _core
 from ._core import InputError
 from ._result import Result
+
+# Annotation names, shared with the generated stub.
+Array = np.ndarray
+Vector3 = Union[Sequence[float], np.ndarray]
 
 
 def _plain(value):
@@ -47,7 +55,7 @@ class Spacecraft:
         system = _core.System.from_json(json.dumps(scenario, default=_plain))
         self._system, self._scenario = system, scenario
 
-    def add(self, type_name, **params):
+    def add(self, type_name: str, **params) -> int:
         """Adds an effector of a registered type (see effector_types()) and returns its index in
         its type's list. Parameters are the scenario file's names; the initial coordinates and
         rates (e.g. theta, theta_dot) default to zero."""
@@ -63,60 +71,62 @@ class Spacecraft:
         self._set(scenario)
         return len(scenario[t["list_name"]]) - 1
 
-    def set_external(self, force_B=(0.0, 0.0, 0.0), torque_B=(0.0, 0.0, 0.0)):
+    def set_external(self, force_B: Vector3 = (0.0, 0.0, 0.0), torque_B: Vector3 = (0.0, 0.0, 0.0)) -> None:
         """Constant force through B and torque about B, B components (N, N m)."""
         self._set({**self._scenario, "external": {"force_B": force_B, "torque_B": torque_B}})
 
-    def set_gravity(self, mu):
+    def set_gravity(self, mu: float) -> None:
         """Point-mass gravity of parameter mu (m^3/s^2) at N; 0 turns it off."""
         self._set({**self._scenario, "gravity": {"mu": mu}})
 
-    def set_simulation(self, **settings):
+    def set_simulation(self, **settings) -> None:
         """The scenario's simulation section: integrator, dt, duration, output_every, rel_tol, abs_tol."""
         merged = {**self._scenario.get("simulation", {}), **settings}
         self._set({**self._scenario, "simulation": merged})
 
-    def to_dict(self):
+    def to_dict(self) -> dict:
         """The scenario as the file format's dict (a copy)."""
         return copy.deepcopy(self._scenario)
 
-    def to_json(self):
+    def to_json(self) -> str:
         """The scenario file's text; numbers round-trip exactly."""
         return self._system.to_json()
 
     @property
-    def state_size(self):
+    def state_size(self) -> int:
         """Length of the state vector."""
         return self._system.state_size
 
     @property
-    def state_names(self):
+    def state_names(self) -> list[str]:
         """A name for every state entry (the CLI's CSV column names)."""
         return self._system.state_names
 
     @property
-    def layout(self):
+    def layout(self) -> dict[str, slice]:
         """Named slices of the state vector: x[sc.layout["omega_BN_B"]], x[sc.layout["hinged_rigid_bodies_0_theta"]]."""
         return self._system.layout
 
-    def initial_state(self):
+    def initial_state(self) -> Array:
         """The scenario's initial state vector."""
         return self._system.initial_state()
 
-    def derivatives(self, x=None, method="backsub"):
+    def derivatives(self, x: Optional[Array] = None, method: str = "backsub") -> Array:
         """dx/dt at state x (default: the initial state) by `method` (see methods())."""
         return self._system.derivatives(self.initial_state() if x is None else x, method)
 
-    def mass_matrix(self, x=None):
+    def mass_matrix(self, x: Optional[Array] = None) -> tuple[Array, Array]:
         """(M, f) of the full system M a = f at state x, a = [rDDot_BN_B; omegaDot_BN_B; qDDot]."""
         return self._system.mass_matrix(self.initial_state() if x is None else x)
 
-    def diagnostics(self, x=None):
+    def diagnostics(self, x: Optional[Array] = None) -> dict[str, Any]:
         """Energy, momenta, mass and center of mass of state x, as a dict (N components)."""
         return self._system.diagnostics(self.initial_state() if x is None else x)
 
-    def simulate(self, duration=None, dt=None, output_every=None, method="backsub",
-                 integrator=None, rel_tol=None, abs_tol=None, x0=None):
+    def simulate(self, duration: Optional[float] = None, dt: Optional[float] = None,
+                 output_every: Optional[int] = None, method: str = "backsub",
+                 integrator: Optional[str] = None, rel_tol: Optional[float] = None,
+                 abs_tol: Optional[float] = None, x0: Optional[Array] = None) -> Result:
         """Integrates from x0 (default: the initial state); settings left as None come from the
         scenario's simulation section. The GIL is released while it runs; Ctrl-C stops it at the
         next output and raises KeyboardInterrupt. Returns a Result."""
@@ -125,12 +135,12 @@ class Spacecraft:
         return Result(history, self.state_names)
 
 
-def load(path):
+def load(path: Union[str, os.PathLike]) -> Spacecraft:
     """A Spacecraft from a scenario file."""
     return Spacecraft._from_system(_core.System.load(str(path)))
 
 
-def from_dict(scenario):
+def from_dict(scenario: dict) -> Spacecraft:
     """A Spacecraft from a scenario dict (the file format)."""
     sc = Spacecraft.__new__(Spacecraft)
     sc._set(copy.deepcopy(scenario))

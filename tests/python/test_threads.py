@@ -71,11 +71,16 @@ def test_ctrl_c_interrupts_a_long_run_with_keyboard_interrupt():
         sys.exit(3)
     """)
     p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=os.environ)
-    assert p.stdout.readline().strip() == "started"
-    time.sleep(0.5)
-    sent = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=30)
+    try:
+        assert p.stdout.readline().strip() == "started"
+        time.sleep(0.5)
+        sent = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        out, _ = p.communicate(timeout=30)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
     assert p.returncode == 0, out
     assert out.startswith("interrupted after"), out
     assert time.monotonic() - sent < 5
