@@ -45,19 +45,19 @@ endif()
 # The Python package from the moved prefix's site-packages path, with no build tree in sight.
 if(PYTHON_INSTALL_DIR)
   set(pydir "${WORK_DIR}/moved-prefix/${PYTHON_INSTALL_DIR}")
-  run(${CMAKE_COMMAND} -E env PYTHONPATH=${pydir} PYTHONDONTWRITEBYTECODE=1 ${PYTHON} -c
-      "import backsub, numpy as np, os; sc = backsub.load('${SCENARIO}'); x = sc.initial_state(); \
-a, b = sc.derivatives(x), sc.derivatives(x, method='householder-qr'); \
-print(os.path.dirname(backsub.__file__)); print(float(np.max(np.abs(a - b))))")
-  string(REGEX MATCH "^([^\n]*)\n([^\n]*)" _ "${run_output}")
-  if(NOT CMAKE_MATCH_1 STREQUAL "${pydir}/backsub")
-    message(FATAL_ERROR "backsub was imported from '${CMAKE_MATCH_1}', not the moved prefix ${pydir}")
+  run(${CMAKE_COMMAND} -E env PYTHONPATH=${pydir} PYTHONDONTWRITEBYTECODE=1
+      ${PYTHON} ${SOURCE_DIR}/tests/install/import_installed.py ${SCENARIO})
+  string(REPLACE "\n" ";" lines "${run_output}")
+  list(GET lines 0 imported_from)
+  list(GET lines 1 qr_difference)
+  if(NOT imported_from STREQUAL "${pydir}/backsub")
+    message(FATAL_ERROR "backsub was imported from '${imported_from}', not the moved prefix ${pydir}\n${run_output}")
   endif()
   if(NOT EXISTS "${pydir}/backsub/__init__.pyi")
     message(FATAL_ERROR "the .pyi stub is not installed")
   endif()
-  if(CMAKE_MATCH_2 GREATER 1e-12)
-    message(FATAL_ERROR "Python: back-substitution and QR disagree by ${CMAKE_MATCH_2}")
+  if(qr_difference GREATER 1e-12)
+    message(FATAL_ERROR "Python: back-substitution and QR disagree by ${qr_difference}")
   endif()
 endif()
 
