@@ -14,6 +14,8 @@ def main(argv=None):
     plot.add_argument("-o", "--out", required=True, help="image file (.png, .pdf, .svg)")
     args = parser.parse_args(argv)
 
+    import matplotlib
+    matplotlib.use("Agg")  # a file, no window
     from .plot import plot_csv
     # Written under a temporary name and renamed when complete, like every backsub output.
     root, ext = os.path.splitext(args.out)

@@ -25,29 +25,33 @@ def _relative_drift(values, reference):
 
 def plot_columns(columns, path=None):
     """Draws the run described by {column name: values} (the CSV's names) and saves it to `path`."""
-    import matplotlib
-    if path is not None:
-        matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from ._core import effector_types
+
     t = columns["t"]
-    # An effector coordinate is a column whose rate "<name>_dot" is a column too.
-    coords = [n for n in columns if n + "_dot" in columns and not n.startswith(("sigma_BN", "omega_BN_B"))]
-    fig, axes = plt.subplots(4, 1, figsize=(10, 12), sharex=True, constrained_layout=True)
+    # An effector coordinate is a column whose rate "<name>_dot" is a column too; one panel per
+    # type, since a spin angle in the thousands of radians would flatten a panel's deflection.
+    coords = [n for n in columns if n + "_dot" in columns]
+    groups = [(t_["list_name"], [n for n in coords if n.startswith(t_["list_name"] + "_")])
+              for t_ in effector_types()]
+    groups = [g for g in groups if g[1]]
+    n_axes = 3 + len(groups)
+    fig, axes = plt.subplots(n_axes, 1, figsize=(10, 3 * n_axes), sharex=True, constrained_layout=True)
     for ax, (prefix, title) in zip(axes[:2], HUB_GROUPS):
         for i in range(3):
             ax.plot(t, columns[f"{prefix}_{i}"], label=f"{prefix}[{i}]")
         ax.set_title(title)
         ax.legend(loc="upper right", fontsize="small")
         ax.grid(True, alpha=0.3)
-    ax = axes[2]
-    for name in coords:
-        ax.plot(t, columns[name], label=name, linewidth=1)
-    ax.set_title(f"effector coordinates ({len(coords)})" if coords else "no effectors")
-    if 0 < len(coords) <= 12:
-        ax.legend(loc="upper right", fontsize="x-small", ncol=2)
-    ax.grid(True, alpha=0.3)
-    ax = axes[3]
+    for ax, (list_name, names) in zip(axes[2:-1], groups):
+        for name in names:
+            ax.plot(t, columns[name], label=name[len(list_name) + 1:], linewidth=1)
+        ax.set_title(f"{list_name} coordinates ({len(names)})")
+        if len(names) <= 12:
+            ax.legend(loc="upper right", fontsize="x-small", ncol=2)
+        ax.grid(True, alpha=0.3)
+    ax = axes[-1]
     for energy, momentum, label in DRIFT_GROUPS:
         e = columns[energy]
         h = np.stack([columns[f"{momentum}_{i}"] for i in range(3)], axis=1)

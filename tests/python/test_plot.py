@@ -35,9 +35,11 @@ def test_result_plot_draws_hub_effector_and_drift_axes(tmp_path):
     result = backsub.load([p for p in SCENARIOS if p.endswith("default.json")][0]).simulate(duration=5)
     fig = result.plot(tmp_path / "run.png")
     assert_nontrivial_png(tmp_path / "run.png")
-    hub, rates, coords, drift = fig.axes
+    hub, rates, *coords, drift = fig.axes
     assert len(hub.lines) == 3 and len(rates.lines) == 3
-    assert len(coords.lines) == 20  # 10 hinged panels, 10 slosh masses
+    assert [len(ax.lines) for ax in coords] == [10, 10]  # 10 hinged panels, 10 slosh masses
+    assert [ax.get_title() for ax in coords] == ["hinged_rigid_bodies coordinates (10)",
+                                                 "linear_spring_mass_dampers coordinates (10)"]
     assert drift.get_yscale() == "log" and len(drift.lines) == 4
     # The drift plotted is |E - E0| / |E0| of the run's own energy column.
     e = result["total_energy"]
