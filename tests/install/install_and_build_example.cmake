@@ -14,7 +14,7 @@ endfunction()
 run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
 
 # Relocatable: nothing in the install tree may point into the build or source folder.
-file(GLOB_RECURSE installed "${prefix}/*.cmake" "${prefix}/*.h")
+file(GLOB_RECURSE installed "${prefix}/*.cmake" "${prefix}/*.h" "${prefix}/*.py" "${prefix}/*.pyi")
 foreach(f IN LISTS installed)
   file(READ "${f}" text)
   foreach(forbidden "${BUILD_DIR}" "${SOURCE_DIR}")
@@ -40,6 +40,25 @@ endif()
 string(REGEX MATCH "relative difference ([0-9.e+-]+)" _ "${run_output}")
 if(NOT CMAKE_MATCH_1 OR CMAKE_MATCH_1 GREATER 1e-10)
   message(FATAL_ERROR "back-substitution and QR disagree: ${CMAKE_MATCH_1}")
+endif()
+
+# The Python package from the moved prefix's site-packages path, with no build tree in sight.
+if(PYTHON_INSTALL_DIR)
+  set(pydir "${WORK_DIR}/moved-prefix/${PYTHON_INSTALL_DIR}")
+  run(${CMAKE_COMMAND} -E env PYTHONPATH=${pydir} PYTHONDONTWRITEBYTECODE=1
+      ${PYTHON} ${SOURCE_DIR}/tests/install/import_installed.py ${SCENARIO})
+  string(REPLACE "\n" ";" lines "${run_output}")
+  list(GET lines 0 imported_from)
+  list(GET lines 1 qr_difference)
+  if(NOT imported_from STREQUAL "${pydir}/backsub")
+    message(FATAL_ERROR "backsub was imported from '${imported_from}', not the moved prefix ${pydir}\n${run_output}")
+  endif()
+  if(NOT EXISTS "${pydir}/backsub/__init__.pyi")
+    message(FATAL_ERROR "the .pyi stub is not installed")
+  endif()
+  if(qr_difference GREATER 1e-12)
+    message(FATAL_ERROR "Python: back-substitution and QR disagree by ${qr_difference}")
+  endif()
 endif()
 
 # add_subdirectory of the source tree, as a vendored dependency; tests, benchmarks and the CLI
