@@ -15,6 +15,8 @@ add_executable(backsub_cli
   simulate.cpp
   report.cpp
   inspect.cpp
+  linearize.cpp
+  matrix_export.cpp
   input.cpp
   json_text.cpp
   output_file.cpp

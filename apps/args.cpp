@@ -10,15 +10,17 @@ constexpr const char* kHint = " (see 'backsub --help')";
 struct Spec {
   const char* command;
   bool scenarioRequired;
-  bool outputs;  // --out, --final
+  bool out;    // --out
+  bool final;  // --final
   bool method;
   bool json;
 };
 
 constexpr Spec kSpecs[] = {
-    {"simulate", false, true, true, true},
-    {"derivatives", true, false, true, true},  // its output is JSON anyway; --json is accepted
-    {"validate", true, false, false, false},
+    {"simulate", false, true, true, true, true},
+    {"derivatives", true, false, false, true, true},  // its output is JSON anyway; --json is accepted
+    {"validate", true, false, false, false, false},
+    {"linearize", true, true, false, false, true},
 };
 
 const Spec* findSpec(const std::string& command) {
@@ -49,6 +51,11 @@ commands:
       The state derivative at the initial state, as one JSON object (17 significant digits).
   validate SCENARIO.json
       Checks the scenario file and prints "ok", or the first error.
+  linearize SCENARIO.json [--json] [--out FILE.npz|FILE.mat]
+      The exact linear model xDot = A x + B u at the initial state (automatic differentiation)
+      and its modes: frequency, damping, mode shape, hub-rotation participation.
+      --json             A, B and the modes as one JSON object (SPEC section 6)
+      --out FILE         A, B and the modes for NumPy (.npz) or MATLAB / scipy.io (.mat)
   help, --help
       This text.
 
@@ -99,7 +106,7 @@ Options parseArgs(const std::vector<std::string>& args) {
       value = arg.substr(eq + 1);
       inlineValue = true;
     }
-    const bool takesValue = (spec->outputs && (name == "--out" || name == "--final")) ||
+    const bool takesValue = (spec->out && name == "--out") || (spec->final && name == "--final") ||
                             (spec->method && name == "--method");
     const bool isFlag = spec->json && name == "--json";
     if (!takesValue && !isFlag) {

@@ -18,7 +18,7 @@ class UsageError : public InputError {
 };
 
 struct Options {
-  std::string command;       // "simulate", "derivatives", "validate" or "help"
+  std::string command;       // "simulate", "derivatives", "validate", "linearize" or "help"
   std::string scenarioPath;  // empty: the built-in default (simulate only)
   std::string outPath;       // --out
   std::string finalPath;     // --final
@@ -34,5 +34,6 @@ const char* usageText();
 int runSimulate(const Options& options);
 int runDerivatives(const Options& options);
 int runValidate(const Options& options);
+int runLinearize(const Options& options);
 
 }  // namespace backsub::cli

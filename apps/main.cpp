@@ -32,6 +32,7 @@ int run(const std::vector<std::string>& args) {
   }
   if (options.command == "simulate") return runSimulate(options);
   if (options.command == "derivatives") return runDerivatives(options);
+  if (options.command == "linearize") return runLinearize(options);
   return runValidate(options);
 }
 

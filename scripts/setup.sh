@@ -3,7 +3,8 @@
 set -euo pipefail
 
 BACKSUB_PACKAGES=(cmake g++ make libeigen3-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
-  python3 python3-sympy python3-jinja2 python3-numpy python3-pytest python3-matplotlib)
+  python3 python3-sympy python3-jinja2 python3-numpy python3-pytest python3-matplotlib
+  python3-scipy)
 
 missing=()
 for pkg in "${BACKSUB_PACKAGES[@]}"; do

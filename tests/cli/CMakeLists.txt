@@ -29,3 +29,13 @@ add_dependencies(backsub_cli_all backsub_scenario_tests)
 if(TARGET backsub_cli)
   add_dependencies(backsub_cli_all backsub_cli backsub_cli_tests)
 endif()
+
+# `backsub linearize`: SPEC section 6 JSON, .npz / .mat exports read back by NumPy and scipy.io.
+if(TARGET backsub_cli AND BACKSUB_PYTHON)
+  add_test(NAME cli.linearize.export
+           COMMAND ${CMAKE_COMMAND} -E env BACKSUB_EXE=$<TARGET_FILE:backsub_cli>
+                   BACKSUB_SOURCE_DIR=${PROJECT_SOURCE_DIR} PYTHONDONTWRITEBYTECODE=1
+                   ${BACKSUB_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/test_linearize_export.py)
+  set_tests_properties(cli.linearize.export PROPERTIES TIMEOUT 120)
+endif()

@@ -6,6 +6,7 @@
 #   oracle.kanes_method.<type_name>        test_generic_kanes_method.py: hub + 2 effectors of the type,
 #                                          built from its model file by model_bridge.py
 #   oracle.kanes_method.mixed              the same with one effector of every type
+#   oracle.kanes_method.linearize          test_linearize_kane.py: KanesMethod.linearize vs `backsub linearize`
 add_executable(oracle_dump oracle_dump.cpp "${PROJECT_SOURCE_DIR}/apps/method_names.cpp")
 target_include_directories(oracle_dump PRIVATE "${PROJECT_SOURCE_DIR}/apps")
 target_link_libraries(oracle_dump PRIVATE backsub::backsub nlohmann_json::nlohmann_json)
@@ -65,5 +66,13 @@ if(BACKSUB_PYTHON)
                      ${_oracle_pytest} ${CMAKE_CURRENT_SOURCE_DIR}/test_generic_kanes_method.py)
     list(APPEND _oracle_tests oracle.kanes_method.${_system})
   endforeach()
+  # oracle.kanes_method.linearize  test_linearize_kane.py: KanesMethod.linearize of a hub with one
+  #                                hinged rigid body and one spring-mass-damper vs `backsub linearize`
+  if(TARGET backsub_cli)
+    add_test(NAME oracle.kanes_method.linearize
+             COMMAND ${CMAKE_COMMAND} -E env ${_oracle_env} BACKSUB_EXE=$<TARGET_FILE:backsub_cli>
+                     ${_oracle_pytest} ${CMAKE_CURRENT_SOURCE_DIR}/test_linearize_kane.py)
+    list(APPEND _oracle_tests oracle.kanes_method.linearize)
+  endif()
   set_tests_properties(${_oracle_tests} PROPERTIES TIMEOUT 300 LABELS "oracle")
 endif()

@@ -51,7 +51,9 @@ def _sym_inertia(name):
 class KaneModel:
     """Symbolic model with n_hinged panels and n_slosh particles; numeric evaluation by evaluate()."""
 
-    def __init__(self, n_hinged, n_slosh):
+    def __init__(self, n_hinged, n_slosh, numeric=True):
+        """numeric=False skips lambdifying the outputs (evaluate() is then unavailable): for
+        callers that only want the symbolic KanesMethod, such as its linearize()."""
         t0 = time.perf_counter()
         self.n_hinged, self.n_slosh = n_hinged, n_slosh
         n_eff = n_hinged + n_slosh
@@ -231,7 +233,7 @@ class KaneModel:
         }
         self.args = list(qs) + list(us) + [p for p, _ in self.params]
         self._funcs = {}
-        for name, expr in outputs.items():
+        for name, expr in (outputs if numeric else {}).items():
             e = sp.Matrix(expr).xreplace(rep)
             leftover = e.atoms(sp.Function) & set(q + u) | {a for a in e.atoms(sp.Derivative)}
             assert not leftover, f"{name}: dynamic symbols left: {leftover}"

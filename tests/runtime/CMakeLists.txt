@@ -30,3 +30,7 @@ target_link_libraries(runtime_tests PRIVATE Threads::Threads)
 
 # Its own executable: it replaces the global allocation functions.
 backsub_runtime_test(runtime_no_allocation_test test_no_allocation.cpp)
+
+# Linear models: finite differences, closed forms, simulated frequencies of the default scenario.
+backsub_runtime_test(linearize_tests test_linearize.cpp)
+target_compile_definitions(linearize_tests PRIVATE BACKSUB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

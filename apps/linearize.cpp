@@ -1,0 +1,150 @@
+// `backsub linearize`: the exact linear model xDot = A x + B u at the scenario's initial state
+// and its modes (SPEC section 6), as a table, as JSON, and as .npz / .mat for NumPy and MATLAB.
+
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include <backsub/linearize.h>
+
+#include "cli.h"
+#include "input.h"
+#include "json_text.h"
+#include "matrix_export.h"
+#include "output_file.h"
+
+namespace backsub::cli {
+namespace {
+
+Json rows(const Eigen::MatrixXd& m) {
+  Json out = Json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    Json row = Json::array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    out.push_back(row);
+  }
+  return out;
+}
+
+Json modeJson(const Mode& mode) {
+  Json largest = Json::array();
+  for (const Participant& p : mode.largest) {
+    largest.push_back(Json{{"coordinate", p.name}, {"magnitude", p.magnitude}, {"phase_deg", p.phaseDeg}});
+  }
+  Json re = Json::array(), im = Json::array();
+  for (Eigen::Index i = 0; i < mode.shape.size(); ++i) {
+    re.push_back(mode.shape(i).real());
+    im.push_back(mode.shape(i).imag());
+  }
+  return Json{{"frequency_hz", mode.frequencyHz},
+              {"damping_ratio", mode.dampingRatio},
+              {"frequency_rad_s", mode.frequencyRadPerS},
+              {"damped_frequency_rad_s", mode.dampedFrequencyRadPerS},
+              {"eigenvalue", Json::array({mode.eigenvalue.real(), mode.eigenvalue.imag()})},
+              {"hub_rotation_participation", mode.hubRotationParticipation},
+              {"largest_participants", largest},
+              {"shape_real", re},
+              {"shape_imag", im}};
+}
+
+Json linearJson(const LinearModel& lin, const ModalAnalysis& modal) {
+  Json modes = Json::array();
+  for (const Mode& mode : modal.modes) modes.push_back(modeJson(mode));
+  Json other = Json::array();
+  for (const auto& e : modal.otherEigenvalues) other.push_back(e.real());
+  return Json{{"states", lin.states},
+              {"inputs", lin.inputs},
+              {"A", rows(lin.A)},
+              {"B", rows(lin.B)},
+              {"modes", modes},
+              {"shape_coordinates", modal.modes.empty() ? Json::array() : Json(modal.modes.front().shapeNames)},
+              {"rigid_body_modes", modal.rigidBodyModes},
+              {"real_eigenvalues", other},
+              {"zero_tolerance", modal.zeroTolerance}};
+}
+
+void printTable(const std::string& name, const LinearModel& lin, const ModalAnalysis& modal,
+                std::ostream& out) {
+  char line[256];
+  out << "scenario          " << name << "\n";
+  out << "states            " << lin.states.size() << " (attitude: the MRP set of the initial state)\n";
+  out << "inputs            " << lin.inputs.size() << " (";
+  for (std::size_t i = 0; i < lin.inputs.size(); ++i) out << (i ? ", " : "") << lin.inputs[i];
+  out << ")\n";
+  std::snprintf(line, sizeof line, "rigid-body modes  %d (|lambda| <= %.3g)\n", modal.rigidBodyModes,
+                modal.zeroTolerance);
+  out << line;
+  if (!modal.otherEigenvalues.empty()) {
+    out << "real eigenvalues  " << modal.otherEigenvalues.size() << " (overdamped or unstable)\n";
+  }
+  out << "oscillatory modes " << modal.modes.size() << "\n\n";
+  out << "mode   f [Hz]        omega_n [rad/s]  zeta        hub rot.  largest participants\n";
+  for (std::size_t i = 0; i < modal.modes.size(); ++i) {
+    const Mode& m = modal.modes[i];
+    std::snprintf(line, sizeof line, "%4zu   %-12.6g  %-15.9g  %-10.4g  %-8.3f  ", i + 1, m.frequencyHz,
+                  m.frequencyRadPerS, m.dampingRatio, m.hubRotationParticipation);
+    out << line;
+    for (std::size_t k = 0; k < m.largest.size() && k < 3; ++k) {
+      std::snprintf(line, sizeof line, "%s%s %.2f", k ? ", " : "", m.largest[k].name.c_str(),
+                    m.largest[k].magnitude);
+      out << line;
+    }
+    out << "\n";
+  }
+  out << "\nhub rot.: share of the mode's participation factors on sigma_BN and omega_BN_B "
+         "(docs/linearization.md)\n";
+}
+
+std::vector<ExportVariable> exportVariables(const LinearModel& lin, const ModalAnalysis& modal) {
+  const auto count = static_cast<Eigen::Index>(modal.modes.size());
+  const Eigen::Index coords = count ? modal.modes.front().shape.size() : 0;
+  Eigen::MatrixXcd eigenvalues(count, 1), shapes(coords, count);
+  Eigen::MatrixXd hz(count, 1), zeta(count, 1), hubRotation(count, 1);
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const Mode& m = modal.modes[static_cast<std::size_t>(i)];
+    eigenvalues(i) = m.eigenvalue;
+    shapes.col(i) = m.shape;
+    hz(i) = m.frequencyHz;
+    zeta(i) = m.dampingRatio;
+    hubRotation(i) = m.hubRotationParticipation;
+  }
+  return {{"A", lin.A},
+          {"B", lin.B},
+          {"state_names", lin.states},
+          {"input_names", lin.inputs},
+          {"mode_eigenvalues", eigenvalues},
+          {"mode_frequency_hz", hz},
+          {"mode_damping_ratio", zeta},
+          {"mode_hub_rotation_participation", hubRotation},
+          {"mode_shapes", shapes},
+          {"shape_coordinates", count ? modal.modes.front().shapeNames : std::vector<std::string>{}},
+          {"rigid_body_modes", Eigen::MatrixXd::Constant(1, 1, modal.rigidBodyModes)}};
+}
+
+}  // namespace
+
+int runLinearize(const Options& o) {
+  const Input input = loadInput(o.scenarioPath);
+  const Model model = buildModel(input.scenario);
+  const LinearModel lin = linearize(model, initialState(input.scenario, model));
+  if (!lin.A.allFinite() || !lin.B.allFinite()) {
+    throw std::runtime_error(input.name + ": the linear model is not finite (singular system?)");
+  }
+  const ModalAnalysis modal = modalAnalysis(model, lin);
+  if (!o.outPath.empty()) {
+    const std::string bytes = exportBytes(o.outPath, exportVariables(lin, modal));
+    AtomicOutputFile file(o.outPath);
+    file.write(bytes);
+    file.commit();
+  }
+  if (o.json) {
+    std::cout << toJsonText(linearJson(lin, modal), NumberFormat::kSeventeenDigits);
+  } else {
+    printTable(input.name, lin, modal, std::cout);
+  }
+  std::cout.flush();
+  return std::cout ? 0 : 1;
+}
+
+}  // namespace backsub::cli

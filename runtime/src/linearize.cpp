@@ -1,0 +1,226 @@
+#include <backsub/linearize.h>
+
+#include <Eigen/Eigenvalues>
+#include <unsupported/Eigen/AutoDiff>  // after Eigen/Core, which it needs
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <type_traits>
+
+#include <backsub/dynamics.h>
+
+namespace backsub {
+namespace {
+
+// Directions per derivative pass: a fixed-size tangent, so the AD path does not allocate per
+// operation; ceil((states + inputs) / kChunk) passes in all.
+constexpr int kChunk = 8;
+using Tangent = Eigen::Matrix<double, kChunk, 1>;
+using AD = Eigen::AutoDiffScalar<Tangent>;
+
+// Calls f(name, component) for every scalar of every actuator parameter of `params`.
+template <class Effector, class P, class F>
+void forEachActuatorScalar(P& params, F&& f) {
+  Effector::visitLoadParams(params, [&](const char* name, gen::ParamRole role, auto& member) {
+    if (role != gen::ParamRole::kActuator) return;
+    using Member = std::decay_t<decltype(member)>;
+    if constexpr (!std::is_base_of_v<Eigen::EigenBase<Member>, Member>) {
+      f(std::string(name), member);
+    } else {
+      for (Eigen::Index k = 0; k < member.size(); ++k) {
+        f(std::string(name) + "[" + std::to_string(k) + "]", member.data()[k]);
+      }
+    }
+  });
+}
+
+// Global direction index: states 0..n-1, then inputs n..n+m-1. A pass seeds [first, first+kChunk).
+class Seeder {
+ public:
+  explicit Seeder(Eigen::Index first) : first_(first) {}
+  AD operator()(double value, Eigen::Index direction) const {
+    AD out(value, Tangent::Zero());
+    const Eigen::Index j = direction - first_;
+    if (j >= 0 && j < kChunk) out.derivatives()(j) = 1;
+    return out;
+  }
+
+ private:
+  Eigen::Index first_;
+};
+
+// The model in AD with the inputs (directions from inputBase on, inputNames() order) seeded; the
+// constants are recomputed from the seeded parameters by add().
+ModelTpl<AD> seededModel(const Model& model, const Seeder& seed, Eigen::Index inputBase) {
+  Eigen::Index next = inputBase;
+  Eigen::Matrix<AD, 3, 1> force_B, torque_B;
+  for (int i = 0; i < 3; ++i) force_B(i) = seed(model.externalForce_B()(i), next++);
+  for (int i = 0; i < 3; ++i) torque_B(i) = seed(model.externalTorque_B()(i), next++);
+  ModelTpl<AD> out(detail::castParams<gen::Hub, AD>(model.hub()));
+  forEachEffectorType([&](auto tag) {
+    using Tag = decltype(tag);
+    for (const auto& p : model.effectors(tag)) {
+      auto pAD = detail::castParams<Tag::template Type, AD>(p);
+      forEachActuatorScalar<typename Tag::template Type<AD>>(
+          pAD, [&](const std::string&, AD& v) { v = seed(v.value(), next++); });
+      out.template add<Tag::template Type>(pAD);
+    }
+  });
+  out.setExternalLoads(force_B, torque_B);
+  out.setGravity(AD(model.gravityMu(), Tangent::Zero()));
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> inputNames(const Model& model) {
+  std::vector<std::string> names;
+  for (const char* load : {"force_B", "torque_B"}) {
+    for (int i = 0; i < 3; ++i) names.push_back(std::string(load) + "[" + std::to_string(i) + "]");
+  }
+  forEachEffectorType([&](auto tag) {
+    using Effector = typename decltype(tag)::Effector;
+    const auto& list = model.effectors(tag);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string prefix = std::string(Effector::kListName) + "[" + std::to_string(i) + "].";
+      forEachActuatorScalar<Effector>(list[i], [&](const std::string& name, const double&) {
+        names.push_back(prefix + name);
+      });
+    }
+  });
+  return names;
+}
+
+LinearModel linearize(const Model& model, const Eigen::VectorXd& x) {
+  checkStateSize(model, x.size());
+  LinearModel out;
+  out.states = model.layout().stateNames();
+  out.inputs = inputNames(model);
+  const Eigen::Index n = x.size();
+  const Eigen::Index m = static_cast<Eigen::Index>(out.inputs.size());
+  out.A.resize(n, n);
+  out.B.resize(n, m);
+  for (Eigen::Index first = 0; first < n + m; first += kChunk) {
+    const Seeder seed(first);
+    const ModelTpl<AD> modelAD = seededModel(model, seed, n);
+    WorkspaceTpl<AD> ws(modelAD);
+    VectorX<AD> xAD(n);
+    for (Eigen::Index i = 0; i < n; ++i) xAD(i) = seed(x(i), i);
+    VectorX<AD> xDot(n);
+    derivatives(modelAD, ws, xAD, &xDot);
+    for (Eigen::Index j = 0; j < kChunk && first + j < n + m; ++j) {
+      const Eigen::Index column = first + j;
+      for (Eigen::Index r = 0; r < n; ++r) {
+        const double value = xDot(r).derivatives()(j);
+        if (column < n) {
+          out.A(r, column) = value;
+        } else {
+          out.B(r, column - n) = value;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace backsub
+
+namespace backsub {
+namespace {
+
+// Configuration coordinates (no rates), in state order: r_BN_N, sigma_BN, each effector's q.
+std::vector<Eigen::Index> configurationIndices(const StateLayout& layout) {
+  std::vector<Eigen::Index> out;
+  for (Eigen::Index hub : {StateLayout::kPosition, StateLayout::kAttitude}) {
+    for (int i = 0; i < 3; ++i) out.push_back(hub + i);
+  }
+  for (const CoordinateSlot& slot : layout.coordinateSlots()) out.push_back(slot.offset);
+  return out;
+}
+
+bool isHubRotation(Eigen::Index i) {
+  return (i >= StateLayout::kAttitude && i < StateLayout::kAttitude + 3) ||
+         (i >= StateLayout::kRate && i < StateLayout::kRate + 3);
+}
+
+Mode makeMode(const StateLayout& layout, const std::vector<std::string>& names,
+              std::complex<double> lambda, Eigen::VectorXcd v, const Eigen::VectorXcd& w) {
+  Mode mode;
+  mode.eigenvalue = lambda;
+  mode.frequencyRadPerS = std::abs(lambda);
+  mode.frequencyHz = mode.frequencyRadPerS / (2 * M_PI);
+  mode.dampedFrequencyRadPerS = lambda.imag();
+  mode.dampingRatio = -lambda.real() / std::abs(lambda);
+
+  // Participation factors are invariant to the scaling of v and w.
+  const std::complex<double> wv = w.transpose() * v;
+  double rotation = 0, total = 0;
+  for (Eigen::Index k = 0; k < v.size(); ++k) {
+    const double p = std::abs(w(k) * v(k) / wv);
+    total += p;
+    if (isHubRotation(k)) rotation += p;
+  }
+  mode.hubRotationParticipation = rotation / total;
+
+  const std::vector<Eigen::Index> config = configurationIndices(layout);
+  Eigen::Index largest = config.front();
+  for (Eigen::Index i : config) {
+    if (std::abs(v(i)) > std::abs(v(largest))) largest = i;
+  }
+  v /= v(largest);
+  v(largest) = 1;  // exactly, whatever the division rounded
+  mode.stateVector = v;
+  mode.shape.resize(static_cast<Eigen::Index>(config.size()));
+  for (std::size_t c = 0; c < config.size(); ++c) {
+    mode.shape(static_cast<Eigen::Index>(c)) = v(config[c]);
+    mode.shapeNames.push_back(names[static_cast<std::size_t>(config[c])]);
+  }
+  for (std::size_t c = 0; c < config.size(); ++c) {
+    const std::complex<double> e = v(config[c]);
+    if (std::abs(e) >= 0.1) {
+      mode.largest.push_back({mode.shapeNames[c], std::abs(e), std::arg(e) * 180 / M_PI});
+    }
+  }
+  std::stable_sort(mode.largest.begin(), mode.largest.end(),
+                   [](const Participant& a, const Participant& b) { return a.magnitude > b.magnitude; });
+  if (mode.largest.size() > 5) mode.largest.resize(5);
+  return mode;
+}
+
+}  // namespace
+
+ModalAnalysis modalAnalysis(const Model& model, const LinearModel& linear) {
+  const Eigen::MatrixXd& A = linear.A;
+  if (A.rows() != model.layout().size() || A.cols() != A.rows()) {
+    throw std::invalid_argument("modalAnalysis: A is not the model's square state matrix");
+  }
+  Eigen::EigenSolver<Eigen::MatrixXd> right(A), left(A.transpose());
+  if (right.info() != Eigen::Success || left.info() != Eigen::Success) {
+    throw std::runtime_error("modalAnalysis: the eigenvalue iteration did not converge");
+  }
+  ModalAnalysis out;
+  out.eigenvalues = right.eigenvalues();
+  out.zeroTolerance = 1e-6 * std::max(1.0, A.cwiseAbs().rowwise().sum().maxCoeff());
+  const Eigen::VectorXcd leftValues = left.eigenvalues();
+  for (Eigen::Index i = 0; i < A.rows(); ++i) {
+    const std::complex<double> lambda = out.eigenvalues(i);
+    if (std::abs(lambda) <= out.zeroTolerance) {
+      ++out.rigidBodyModes;
+    } else if (lambda.imag() > out.zeroTolerance) {
+      // w^T A = lambda w^T: the eigenvector of A^T whose eigenvalue is nearest.
+      Eigen::Index nearest = 0;
+      (leftValues.array() - lambda).abs().minCoeff(&nearest);
+      out.modes.push_back(makeMode(model.layout(), linear.states, lambda, right.eigenvectors().col(i),
+                                   left.eigenvectors().col(nearest)));
+    } else if (std::abs(lambda.imag()) <= out.zeroTolerance) {
+      out.otherEigenvalues.push_back(lambda);
+    }
+  }
+  std::stable_sort(out.modes.begin(), out.modes.end(), [](const Mode& a, const Mode& b) {
+    return a.frequencyRadPerS < b.frequencyRadPerS;
+  });
+  return out;
+}
+
+}  // namespace backsub
