@@ -42,7 +42,7 @@ Json modeJson(const Mode& mode) {
               {"frequency_rad_s", mode.frequencyRadPerS},
               {"damped_frequency_rad_s", mode.dampedFrequencyRadPerS},
               {"eigenvalue", Json::array({mode.eigenvalue.real(), mode.eigenvalue.imag()})},
-              {"hub_rotation_participation", mode.hubRotationParticipation},
+              {"hub_rotation_energy_share", mode.hubRotationShare},
               {"largest_participants", largest},
               {"shape_real", re},
               {"shape_imag", im}};
@@ -83,7 +83,7 @@ void printTable(const std::string& name, const LinearModel& lin, const ModalAnal
   for (std::size_t i = 0; i < modal.modes.size(); ++i) {
     const Mode& m = modal.modes[i];
     std::snprintf(line, sizeof line, "%4zu   %-12.6g  %-15.9g  %-10.4g  %-8.3f  ", i + 1, m.frequencyHz,
-                  m.frequencyRadPerS, m.dampingRatio, m.hubRotationParticipation);
+                  m.frequencyRadPerS, m.dampingRatio, m.hubRotationShare);
     out << line;
     for (std::size_t k = 0; k < m.largest.size() && k < 3; ++k) {
       std::snprintf(line, sizeof line, "%s%s %.2f", k ? ", " : "", m.largest[k].name.c_str(),
@@ -92,8 +92,8 @@ void printTable(const std::string& name, const LinearModel& lin, const ModalAnal
     }
     out << "\n";
   }
-  out << "\nhub rot.: share of the mode's participation factors on sigma_BN and omega_BN_B "
-         "(docs/linearization.md)\n";
+  out << "\nhub rot.: share of the mode's kinetic energy in the hub's rotation about its center of "
+         "mass (docs/linearization.md)\n";
 }
 
 std::vector<ExportVariable> exportVariables(const LinearModel& lin, const ModalAnalysis& modal) {
@@ -107,19 +107,24 @@ std::vector<ExportVariable> exportVariables(const LinearModel& lin, const ModalA
     shapes.col(i) = m.shape;
     hz(i) = m.frequencyHz;
     zeta(i) = m.dampingRatio;
-    hubRotation(i) = m.hubRotationParticipation;
+    hubRotation(i) = m.hubRotationShare;
   }
-  return {{"A", lin.A},
-          {"B", lin.B},
-          {"state_names", lin.states},
-          {"input_names", lin.inputs},
-          {"mode_eigenvalues", eigenvalues},
-          {"mode_frequency_hz", hz},
-          {"mode_damping_ratio", zeta},
-          {"mode_hub_rotation_participation", hubRotation},
-          {"mode_shapes", shapes},
-          {"shape_coordinates", count ? modal.modes.front().shapeNames : std::vector<std::string>{}},
-          {"rigid_body_modes", Eigen::MatrixXd::Constant(1, 1, modal.rigidBodyModes)}};
+  const std::vector<std::string> coordinates =
+      count ? modal.modes.front().shapeNames : std::vector<std::string>{};
+  std::vector<ExportVariable> out;
+  out.push_back({"A", ExportValue(lin.A)});
+  out.push_back({"B", ExportValue(lin.B)});
+  out.push_back({"state_names", ExportValue(lin.states)});
+  out.push_back({"input_names", ExportValue(lin.inputs)});
+  out.push_back({"mode_eigenvalues", ExportValue(eigenvalues)});
+  out.push_back({"mode_frequency_hz", ExportValue(hz)});
+  out.push_back({"mode_damping_ratio", ExportValue(zeta)});
+  out.push_back({"mode_hub_rotation_energy_share", ExportValue(hubRotation)});
+  out.push_back({"mode_shapes", ExportValue(shapes)});
+  out.push_back({"shape_coordinates", ExportValue(coordinates)});
+  const Eigen::MatrixXd rigid = Eigen::MatrixXd::Constant(1, 1, modal.rigidBodyModes);
+  out.push_back({"rigid_body_modes", ExportValue(rigid)});
+  return out;
 }
 
 }  // namespace

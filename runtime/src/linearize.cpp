@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include <backsub/diagnostics.h>
 #include <backsub/dynamics.h>
 
 namespace backsub {
@@ -95,6 +96,7 @@ std::vector<std::string> inputNames(const Model& model) {
 LinearModel linearize(const Model& model, const Eigen::VectorXd& x) {
   checkStateSize(model, x.size());
   LinearModel out;
+  out.x = x;
   out.states = model.layout().stateNames();
   out.inputs = inputNames(model);
   const Eigen::Index n = x.size();
@@ -139,13 +141,43 @@ std::vector<Eigen::Index> configurationIndices(const StateLayout& layout) {
   return out;
 }
 
-bool isHubRotation(Eigen::Index i) {
-  return (i >= StateLayout::kAttitude && i < StateLayout::kAttitude + 3) ||
-         (i >= StateLayout::kRate && i < StateLayout::kRate + 3);
+// Every rate entry of the state: v_BN_N, omega_BN_B, each effector's qDot.
+std::vector<Eigen::Index> rateIndices(const StateLayout& layout) {
+  std::vector<Eigen::Index> out;
+  for (Eigen::Index hub : {StateLayout::kVelocity, StateLayout::kRate}) {
+    for (int i = 0; i < 3; ++i) out.push_back(hub + i);
+  }
+  for (const CoordinateSlot& slot : layout.coordinateSlots()) out.push_back(slot.rateOffset);
+  return out;
 }
 
-Mode makeMode(const StateLayout& layout, const std::vector<std::string>& names,
-              std::complex<double> lambda, Eigen::VectorXcd v, const Eigen::VectorXcd& w) {
+// Kinetic energy of the rates of `rates` at the configuration of x0 (the energy with those rates
+// minus the energy at rest: the potential cancels).
+double kineticEnergy(const Model& model, const Eigen::VectorXd& x0, const Eigen::VectorXd& rates) {
+  Eigen::VectorXd moving = x0, still = x0;
+  for (Eigen::Index i : rateIndices(model.layout())) {
+    moving(i) = rates(i);
+    still(i) = 0;
+  }
+  return diagnostics(model, moving).totalEnergy - diagnostics(model, still).totalEnergy;
+}
+
+// Share of the mode's kinetic energy in the hub's rotation about its own center of mass:
+// (1/2) w^H I_Bc_B w over (1/2) u^H M u, both for the complex rate amplitudes (for real symmetric
+// M, u^H M u = Re(u)^T M Re(u) + Im(u)^T M Im(u)). In [0, 1]: the total is a sum of every body's
+// kinetic energy, and the hub's own is at least its rotation about its center of mass (Koenig).
+double hubRotationShare(const Model& model, const Eigen::VectorXd& x0, const Eigen::VectorXcd& v) {
+  const Eigen::Matrix3d& I = model.hub().I_Bc_B;
+  const Eigen::Vector3cd w = v.segment<3>(StateLayout::kRate);
+  const double hub = 0.5 * (w.real().dot(I * w.real()) + w.imag().dot(I * w.imag()));
+  const double total = kineticEnergy(model, x0, v.real()) + kineticEnergy(model, x0, v.imag());
+  return total > 0 ? hub / total : 0;
+}
+
+Mode makeMode(const Model& model, const LinearModel& linear, std::complex<double> lambda,
+              Eigen::VectorXcd v) {
+  const StateLayout& layout = model.layout();
+  const std::vector<std::string>& names = linear.states;
   Mode mode;
   mode.eigenvalue = lambda;
   mode.frequencyRadPerS = std::abs(lambda);
@@ -153,21 +185,12 @@ Mode makeMode(const StateLayout& layout, const std::vector<std::string>& names,
   mode.dampedFrequencyRadPerS = lambda.imag();
   mode.dampingRatio = -lambda.real() / std::abs(lambda);
 
-  // Participation factors are invariant to the scaling of v and w.
-  const std::complex<double> wv = w.transpose() * v;
-  double rotation = 0, total = 0;
-  for (Eigen::Index k = 0; k < v.size(); ++k) {
-    const double p = std::abs(w(k) * v(k) / wv);
-    total += p;
-    if (isHubRotation(k)) rotation += p;
-  }
-  mode.hubRotationParticipation = rotation / total;
-
   const std::vector<Eigen::Index> config = configurationIndices(layout);
   Eigen::Index largest = config.front();
   for (Eigen::Index i : config) {
     if (std::abs(v(i)) > std::abs(v(largest))) largest = i;
   }
+  mode.hubRotationShare = hubRotationShare(model, linear.x, v);  // invariant to v's scaling
   v /= v(largest);
   v(largest) = 1;  // exactly, whatever the division rounded
   mode.stateVector = v;
@@ -195,24 +218,19 @@ ModalAnalysis modalAnalysis(const Model& model, const LinearModel& linear) {
   if (A.rows() != model.layout().size() || A.cols() != A.rows()) {
     throw std::invalid_argument("modalAnalysis: A is not the model's square state matrix");
   }
-  Eigen::EigenSolver<Eigen::MatrixXd> right(A), left(A.transpose());
-  if (right.info() != Eigen::Success || left.info() != Eigen::Success) {
+  Eigen::EigenSolver<Eigen::MatrixXd> right(A);
+  if (right.info() != Eigen::Success) {
     throw std::runtime_error("modalAnalysis: the eigenvalue iteration did not converge");
   }
   ModalAnalysis out;
   out.eigenvalues = right.eigenvalues();
   out.zeroTolerance = 1e-6 * std::max(1.0, A.cwiseAbs().rowwise().sum().maxCoeff());
-  const Eigen::VectorXcd leftValues = left.eigenvalues();
   for (Eigen::Index i = 0; i < A.rows(); ++i) {
     const std::complex<double> lambda = out.eigenvalues(i);
     if (std::abs(lambda) <= out.zeroTolerance) {
       ++out.rigidBodyModes;
     } else if (lambda.imag() > out.zeroTolerance) {
-      // w^T A = lambda w^T: the eigenvector of A^T whose eigenvalue is nearest.
-      Eigen::Index nearest = 0;
-      (leftValues.array() - lambda).abs().minCoeff(&nearest);
-      out.modes.push_back(makeMode(model.layout(), linear.states, lambda, right.eigenvectors().col(i),
-                                   left.eigenvectors().col(nearest)));
+      out.modes.push_back(makeMode(model, linear, lambda, right.eigenvectors().col(i)));
     } else if (std::abs(lambda.imag()) <= out.zeroTolerance) {
       out.otherEigenvalues.push_back(lambda);
     }

@@ -75,4 +75,8 @@ if(BACKSUB_PYTHON)
     list(APPEND _oracle_tests oracle.kanes_method.linearize)
   endif()
   set_tests_properties(${_oracle_tests} PROPERTIES TIMEOUT 300 LABELS "oracle")
+  if(TARGET backsub_cli)
+    # SymPy's Linearizer differentiates the whole symbolic system: about a minute on an idle core.
+    set_tests_properties(oracle.kanes_method.linearize PROPERTIES TIMEOUT 900)
+  endif()
 endif()

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <backsub/linearize.h>
+#include <backsub/scenario.h>
 
 #include <cmath>
 #include <iostream>
@@ -136,6 +137,20 @@ HubParams planarHub() {
   return hub;
 }
 
+// The in-plane mass matrix blocks of the closed forms (docs/linearization.md): free coordinates
+// r = (y, phi), effector coordinate e. A mode moves r = -M_rr^{-1} M_re e, so its kinetic energy
+// is (1/2) S eDot^2 and the hub's rotation carries (1/2) J phiDot^2 of it.
+struct PlanarBlocks {
+  Eigen::Matrix2d M_rr;
+  Eigen::Vector2d M_re;
+  double M_ee;
+  double schur() const { return M_ee - M_re.dot(M_rr.inverse() * M_re); }
+  double hubRotationShare() const {
+    const double phiPerE = -(M_rr.inverse() * M_re)(1);
+    return kHubJ * phiPerE * phiPerE / schur();
+  }
+};
+
 ModalAnalysis modesAtRest(const Model& model) {
   return modalAnalysis(model, linearize(model, model.layout().pack(HubState{})));
 }
@@ -164,7 +179,14 @@ TEST(Linearize, HingedPanelOnFreeHubMatchesClosedForm) {
   EXPECT_NEAR(mode.frequencyRadPerS, omega, 1e-10 * omega);
   EXPECT_NEAR(mode.dampingRatio, 0, 1e-10);
   EXPECT_EQ(mode.largest.front().name, "hinged_rigid_bodies_0_theta");
-  EXPECT_GT(mode.hubRotationParticipation, 0);
+  PlanarBlocks blocks;
+  blocks.M_rr << M + m, m * (R + d), m * (R + d), J + m * (R + d) * (R + d) + I;
+  blocks.M_re << m * d, m * d * (R + d) + I;
+  blocks.M_ee = m * d * d + I;
+  EXPECT_NEAR(std::sqrt(k / blocks.schur()), omega, 1e-12 * omega);  // the factored form is S's
+  std::cout << "  hub rotation share " << mode.hubRotationShare << ", closed form "
+            << blocks.hubRotationShare() << "\n";
+  EXPECT_NEAR(mode.hubRotationShare, blocks.hubRotationShare(), 1e-9 * blocks.hubRotationShare());
 }
 
 TEST(Linearize, SloshMassOnFreeHubMatchesClosedForm) {
@@ -190,6 +212,14 @@ TEST(Linearize, SloshMassOnFreeHubMatchesClosedForm) {
             << mode.dampingRatio << " vs " << zeta << "\n";
   EXPECT_NEAR(mode.frequencyRadPerS, omega, 1e-10 * omega);
   EXPECT_NEAR(mode.dampingRatio, zeta, 1e-10 * zeta);
+  PlanarBlocks blocks;
+  blocks.M_rr << M + m, m * R, m * R, J + m * R * R;
+  blocks.M_re << m, m * R;
+  blocks.M_ee = m;
+  std::cout << "  hub rotation share " << mode.hubRotationShare << ", closed form "
+            << blocks.hubRotationShare() << "\n";
+  // Damping makes the eigenvector complex; the share of each phase is the same.
+  EXPECT_NEAR(mode.hubRotationShare, blocks.hubRotationShare(), 1e-9 * blocks.hubRotationShare());
 }
 
 // ---- the default scenario's spacecraft at rest: excite single modes, measure them nonlinearly.

@@ -25,6 +25,7 @@ struct LinearModel {
   std::vector<std::string> inputs;
   Eigen::MatrixXd A;  // states x states
   Eigen::MatrixXd B;  // states x inputs
+  Eigen::VectorXd x;  // the operating point
 };
 
 // The input names of the model, in B's column order.
@@ -51,10 +52,11 @@ struct Mode {
   Eigen::VectorXcd shape;
   std::vector<std::string> shapeNames;
   std::vector<Participant> largest;  // entries with magnitude >= 0.1, largest first (at most 5)
-  // Share of the mode's participation factors (Perez-Arriaga, Verghese, Schweppe 1982:
-  // p_k = w_k v_k / (w^T v), w the left and v the right eigenvector) that lies on the hub's
-  // rotational states sigma_BN and omega_BN_B: sum |p_k| over them / sum |p_k| over all states.
-  double hubRotationParticipation = 0;
+  // Coupling to the hub's rotation: the share of the mode's kinetic energy that is the hub's
+  // rotation about its own center of mass, (1/2) w^H I_Bc_B w / (1/2) u^H M u with w the mode's
+  // omega_BN_B and u all its rates (an energy participation factor, docs/linearization.md). In
+  // [0, 1].
+  double hubRotationShare = 0;
   // The right eigenvector over the whole state (for exciting the mode in a simulation).
   Eigen::VectorXcd stateVector;
 };
