@@ -51,7 +51,8 @@ def kane_linearization(desc):
     op = {s: sp.Float(repr(float(v)), 40) for s, v in zip(km.q + km.u, q_values + u_values)}
 
     M = sp.Matrix(kane.mass_matrix).xreplace(params).xreplace(op)
-    f = sp.Matrix(kane.forcing).xreplace(params)
+    forcing = sp.Matrix(kane.forcing)
+    f = forcing.xreplace(params)
     M_num = mpmath.matrix(M.evalf(40).tolist())
     u_dot = mpmath.lu_solve(M_num, mpmath.matrix(f.xreplace(op).evalf(40).tolist()))
     t = dynamicsymbols._t
@@ -66,10 +67,11 @@ def kane_linearization(desc):
     # Load columns: d u'/d load = M^{-1} df/d load (f is linear in the loads; M is free of them).
     loads = [next(s for s, _ in km.params if s.name == f"{kind}_{i}")
              for kind in ("F_B", "L_B") for i in range(3)]
-    dfd = sp.Matrix.hstack(*[f.diff(s).xreplace(op) for s in loads]).evalf(40)
-    B_u = mpmath.lu_solve(M_num, mpmath.matrix(dfd.tolist()))
     B = np.zeros((16, 6))
-    B[8:, :] = np.array(B_u.tolist(), dtype=float)
+    for j, load in enumerate(loads):
+        dfd = forcing.diff(load).xreplace(params).xreplace(op).evalf(40)
+        column = mpmath.lu_solve(M_num, mpmath.matrix(dfd.tolist()))
+        B[8:, j] = [float(c) for c in column]
     return A, B
 
 
@@ -78,8 +80,9 @@ PERM = [0, 1, 2, 8, 9, 10, 3, 4, 5, 11, 12, 13, 6, 14, 7, 15]
 
 
 def worst_column_error(ours, ref):
-    errs = [np.linalg.norm(ours[:, j] - ref[:, j]) / max(np.linalg.norm(ref[:, j]), 1e-300)
-            if np.linalg.norm(ref[:, j]) > 0 else np.linalg.norm(ours[:, j])
+    """Relative per column; a zero reference column must be matched exactly."""
+    errs = [np.linalg.norm(ours[:, j] - ref[:, j]) / np.linalg.norm(ref[:, j])
+            if np.linalg.norm(ref[:, j]) > 0 else (0.0 if not ours[:, j].any() else np.inf)
             for j in range(ref.shape[1])]
     return max(errs), int(np.argmax(errs))
 
