@@ -126,9 +126,6 @@ LinearModel linearize(const Model& model, const Eigen::VectorXd& x) {
   return out;
 }
 
-}  // namespace backsub
-
-namespace backsub {
 namespace {
 
 // Configuration coordinates (no rates), in state order: r_BN_N, sigma_BN, each effector's q.

@@ -81,3 +81,14 @@ def test_unknown_extension_is_a_usage_error(tmp_path):
     proc = run("--out", str(path))
     assert proc.returncode == 2 and "--out" in proc.stderr and proc.stderr.count("\n") == 1
     assert not path.exists() and not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("args,message", [
+    ([], "missing SCENARIO.json"),
+    ([SCENARIO, "--final", "x.json"], "unknown option '--final'"),
+    ([SCENARIO, "--method", "lu"], "unknown option '--method'"),
+    ([SCENARIO, "--json=1"], "takes no value"),
+])
+def test_usage_errors_exit_2(args, message):
+    proc = subprocess.run([EXE, "linearize", *args], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2 and message in proc.stderr and proc.stdout == ""
