@@ -139,8 +139,10 @@ class ModelTpl {
   const Scalar& gravityMu() const { return mu_; }
 
   template <template <typename> class T>
-  const detail::TypeStore<Scalar, T>& store() const {
-    return std::get<detail::TypeStore<Scalar, T>>(stores_);
+  const std::tuple_element_t<detail::blockOf<T>(), Stores>& store() const {
+    // By block index, not by type: an alias of T (EffectorTag<T>::Type) names a different
+    // template for clang, though the same class.
+    return std::get<detail::blockOf<T>()>(stores_);
   }
   template <template <typename> class T>
   const std::vector<typename T<Scalar>::Params>& effectors() const {
@@ -175,8 +177,8 @@ class ModelTpl {
 
  private:
   template <template <typename> class T>
-  detail::TypeStore<Scalar, T>& store() {
-    return std::get<detail::TypeStore<Scalar, T>>(stores_);
+  std::tuple_element_t<detail::blockOf<T>(), Stores>& store() {
+    return std::get<detail::blockOf<T>()>(stores_);
   }
   template <template <typename> class T>
   void addToStore(const typename T<Scalar>::Params& params) {
