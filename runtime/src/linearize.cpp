@@ -52,24 +52,17 @@ class Seeder {
 };
 
 // The model in AD with the inputs (directions from inputBase on, inputNames() order) seeded; the
-// constants are recomputed from the seeded parameters by add().
+// constants are recomputed from the seeded parameters by cast().
 ModelTpl<AD> seededModel(const Model& model, const Seeder& seed, Eigen::Index inputBase) {
   Eigen::Index next = inputBase;
   Eigen::Matrix<AD, 3, 1> force_B, torque_B;
   for (int i = 0; i < 3; ++i) force_B(i) = seed(model.externalForce_B()(i), next++);
   for (int i = 0; i < 3; ++i) torque_B(i) = seed(model.externalTorque_B()(i), next++);
-  ModelTpl<AD> out(detail::castParams<gen::Hub, AD>(model.hub()));
-  forEachEffectorType([&](auto tag) {
-    using Tag = decltype(tag);
-    for (const auto& p : model.effectors(tag)) {
-      auto pAD = detail::castParams<Tag::template Type, AD>(p);
-      forEachActuatorScalar<typename Tag::template Type<AD>>(
-          pAD, [&](const std::string&, AD& v) { v = seed(v.value(), next++); });
-      out.template add<Tag::template Type>(pAD);
-    }
+  ModelTpl<AD> out = model.cast<AD>([&](auto tag, std::size_t, auto& params) {
+    forEachActuatorScalar<typename decltype(tag)::template Type<AD>>(
+        params, [&](const std::string&, AD& v) { v = seed(v.value(), next++); });
   });
   out.setExternalLoads(force_B, torque_B);
-  out.setGravity(AD(model.gravityMu(), Tangent::Zero()));
   return out;
 }
 
@@ -128,31 +121,11 @@ LinearModel linearize(const Model& model, const Eigen::VectorXd& x) {
 
 namespace {
 
-// Configuration coordinates (no rates), in state order: r_BN_N, sigma_BN, each effector's q.
-std::vector<Eigen::Index> configurationIndices(const StateLayout& layout) {
-  std::vector<Eigen::Index> out;
-  for (Eigen::Index hub : {StateLayout::kPosition, StateLayout::kAttitude}) {
-    for (int i = 0; i < 3; ++i) out.push_back(hub + i);
-  }
-  for (const CoordinateSlot& slot : layout.coordinateSlots()) out.push_back(slot.offset);
-  return out;
-}
-
-// Every rate entry of the state: v_BN_N, omega_BN_B, each effector's qDot.
-std::vector<Eigen::Index> rateIndices(const StateLayout& layout) {
-  std::vector<Eigen::Index> out;
-  for (Eigen::Index hub : {StateLayout::kVelocity, StateLayout::kRate}) {
-    for (int i = 0; i < 3; ++i) out.push_back(hub + i);
-  }
-  for (const CoordinateSlot& slot : layout.coordinateSlots()) out.push_back(slot.rateOffset);
-  return out;
-}
-
 // Kinetic energy of the rates of `rates` at the configuration of x0 (the energy with those rates
 // minus the energy at rest: the potential cancels).
 double kineticEnergy(const Model& model, const Eigen::VectorXd& x0, const Eigen::VectorXd& rates) {
   Eigen::VectorXd moving = x0, still = x0;
-  for (Eigen::Index i : rateIndices(model.layout())) {
+  for (Eigen::Index i : model.layout().rateIndices()) {
     moving(i) = rates(i);
     still(i) = 0;
   }
@@ -182,7 +155,7 @@ Mode makeMode(const Model& model, const LinearModel& linear, std::complex<double
   mode.dampedFrequencyRadPerS = lambda.imag();
   mode.dampingRatio = -lambda.real() / std::abs(lambda);
 
-  const std::vector<Eigen::Index> config = configurationIndices(layout);
+  const std::vector<Eigen::Index> config = layout.configurationIndices();
   Eigen::Index largest = config.front();
   for (Eigen::Index i : config) {
     if (std::abs(v(i)) > std::abs(v(largest))) largest = i;

@@ -83,6 +83,26 @@ std::vector<CoordinateSlot> StateLayout::coordinateSlots() const {
   return out;
 }
 
+namespace {
+std::vector<Eigen::Index> hubAndSlots(const StateLayout& layout, Eigen::Index first, Eigen::Index second,
+                                      Eigen::Index CoordinateSlot::*slotIndex) {
+  std::vector<Eigen::Index> out;
+  for (const Eigen::Index hub : {first, second}) {
+    for (int i = 0; i < 3; ++i) out.push_back(hub + i);
+  }
+  for (const CoordinateSlot& slot : layout.coordinateSlots()) out.push_back(slot.*slotIndex);
+  return out;
+}
+}  // namespace
+
+std::vector<Eigen::Index> StateLayout::configurationIndices() const {
+  return hubAndSlots(*this, kPosition, kAttitude, &CoordinateSlot::offset);
+}
+
+std::vector<Eigen::Index> StateLayout::rateIndices() const {
+  return hubAndSlots(*this, kVelocity, kRate, &CoordinateSlot::rateOffset);
+}
+
 std::vector<std::string> StateLayout::stateNames() const {
   std::vector<std::string> names(static_cast<std::size_t>(size()));
   for (const auto& [name, offset] : hubStates()) {

@@ -159,20 +159,28 @@ class ModelTpl {
     std::apply([&](const auto&... s) { (f(s), ...); }, stores_);
   }
 
-  // The same model in scalar type To; constants are recomputed in To.
-  template <typename To>
-  ModelTpl<To> cast() const {
+  // The same model in scalar type To; constants are recomputed in To. `adjust(tag, index,
+  // params)` may change each effector's parameters in To before they are added (linearize()
+  // seeds the actuators' derivatives this way), in state order.
+  template <typename To, class Adjust>
+  ModelTpl<To> cast(Adjust&& adjust) const {
     static_assert(std::is_same_v<Scalar, double>, "cast from the double model");
     ModelTpl<To> out(detail::castParams<gen::Hub, To>(hub()));
     forEachEffectorType([&](auto tag) {
-      for (const auto& p : effectors(tag)) {
-        out.template add<decltype(tag)::template Type>(
-            detail::castParams<decltype(tag)::template Type, To>(p));
+      const auto& list = effectors(tag);
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        auto p = detail::castParams<decltype(tag)::template Type, To>(list[i]);
+        adjust(tag, i, p);
+        out.add(tag, p);
       }
     });
     out.setExternalLoads(force_B_.template cast<To>(), torque_B_.template cast<To>());
     out.setGravity(To(mu_));
     return out;
+  }
+  template <typename To>
+  ModelTpl<To> cast() const {
+    return cast<To>([](auto, std::size_t, auto&) {});
   }
 
  private:

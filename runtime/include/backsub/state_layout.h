@@ -145,6 +145,10 @@ class StateLayout {
 
   // Every coordinate, in state order.
   std::vector<CoordinateSlot> coordinateSlots() const;
+  // State indices of the configuration (r_BN_N, sigma_BN, then every coordinate) and of its
+  // rates (v_BN_N, omega_BN_B, then every coordinate's rate), entry by entry in the same order.
+  std::vector<Eigen::Index> configurationIndices() const;
+  std::vector<Eigen::Index> rateIndices() const;
   // A name for every state entry: "r_BN_N_0" ... "omega_BN_B_2", then
   // "<listName>_<index>_<coordinate>" and "<listName>_<index>_<coordinate>_dot".
   std::vector<std::string> stateNames() const;
