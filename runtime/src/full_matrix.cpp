@@ -33,6 +33,13 @@ void assemble(const Model& model, const Eigen::VectorXd& x, Eigen::MatrixXd* M, 
   });
 }
 
+// acc = M^-1 f with the workspace's preallocated decomposition.
+template <class Decomposition>
+void factorAndSolve(Decomposition& decomposition, FullMatrixWorkspace& ws) {
+  decomposition.compute(ws.M);
+  ws.acc = decomposition.solve(ws.f);
+}
+
 }  // namespace
 
 FullMatrixWorkspace::FullMatrixWorkspace(const Model& model)
@@ -64,21 +71,17 @@ void fullMatrixAccelerations(const Model& model, FullMatrixWorkspace& ws, DenseS
   assemble(model, x, &ws.M, &ws.f);
   switch (solver) {
     case DenseSolver::kHouseholderQR:
-      ws.householderQR.compute(ws.M);
-      ws.acc = ws.householderQR.solve(ws.f);
+      factorAndSolve(ws.householderQR, ws);
       break;
     case DenseSolver::kColPivHouseholderQR:
-      ws.colPivQR.compute(ws.M);
-      ws.acc = ws.colPivQR.solve(ws.f);
+      factorAndSolve(ws.colPivQR, ws);
       break;
     case DenseSolver::kPartialPivLU:
-      ws.lu.compute(ws.M);
-      ws.acc = ws.lu.solve(ws.f);
+      factorAndSolve(ws.lu, ws);
       break;
     case DenseSolver::kLDLT:
-      ws.ldlt.compute(ws.M);
+      factorAndSolve(ws.ldlt, ws);
       if (ws.ldlt.info() != Eigen::Success) throw std::runtime_error("ldlt: mass matrix factorization failed");
-      ws.acc = ws.ldlt.solve(ws.f);
       break;
   }
   detail::toInertialHubAcceleration(model, x, &ws.acc);
