@@ -7,6 +7,7 @@
 
 #include <backsub/diagnostics.h>
 #include <backsub/dynamics.h>
+#include <backsub/linearize.h>
 
 namespace backsub::cli {
 
@@ -32,20 +33,8 @@ void requireRunnable(const std::string& name, const Scenario& scenario, const Mo
 
 double fastestRate(const Scenario& scenario, const Model& model) {
   const Eigen::VectorXd x0 = initialState(scenario, model);
-  const Eigen::Index n = x0.size();
-  if (static_cast<std::size_t>(n) > kMaxJacobianStates) return -1;
-  Eigen::MatrixXd jacobian(n, n);
-  Eigen::VectorXd plus(n), minus(n);
-  Workspace ws(model);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x0(i)));
-    Eigen::VectorXd x = x0;
-    x(i) = x0(i) + h;
-    derivatives(model, ws, x, &plus);
-    x(i) = x0(i) - h;
-    derivatives(model, ws, x, &minus);
-    jacobian.col(i) = (plus - minus) / (2 * h);
-  }
+  if (static_cast<std::size_t>(x0.size()) > kMaxJacobianStates) return -1;
+  const Eigen::MatrixXd jacobian = linearize(model, x0).A;  // exact, by automatic differentiation
   if (!jacobian.allFinite()) return -1;
   const Eigen::EigenSolver<Eigen::MatrixXd> solver(jacobian, /*computeEigenvectors=*/false);
   if (solver.info() != Eigen::Success) return -1;

@@ -12,7 +12,7 @@ namespace backsub::cli {
 // overflow (a mass of 1e300, gravity.mu = 1e308).
 void requireRunnable(const std::string& name, const Scenario& scenario, const Model& model);
 
-// The largest |eigenvalue| of the state Jacobian at the initial state (central differences), in
+// The largest |eigenvalue| of the state Jacobian at the initial state (linearize()), in
 // rad/s; the fastest natural motion has the period 2 pi / rate. Negative for state vectors
 // larger than kMaxJacobianStates, where the dense eigenproblem would cost more than the check.
 inline constexpr std::size_t kMaxJacobianStates = 400;
