@@ -37,10 +37,6 @@ std::string vec(const Vec3& v) {
   return buf;
 }
 
-const char* integratorName(const IntegratorSettings& s) {
-  return s.kind == IntegratorSettings::Kind::kRK4 ? "rk4" : "rkf45";
-}
-
 // Each effector's coordinates when there are few, their ranges when there are many.
 template <template <typename> class T>
 void printList(const std::vector<EffectorState<T>>& list, std::ostream& out) {
@@ -133,7 +129,7 @@ void printReport(const SimulationReport& r, std::ostream& out) {
   const ConservationTracker& c = r.conservation;
   out << "scenario    " << r.scenarioName << "\n";
   out << "method      " << methodName(r.method) << "\n";
-  out << "integrator  " << integratorName(sim.integrator) << ", "
+  out << "integrator  " << integratorName(sim.integrator.kind) << ", "
       << (sim.integrator.kind == IntegratorSettings::Kind::kRK4 ? "dt " : "output interval ")
       << num(sim.integrator.dt) << " s, duration " << num(sim.duration) << " s";
   if (sim.integrator.kind == IntegratorSettings::Kind::kRKF45) {
@@ -177,7 +173,7 @@ Json reportJson(const SimulationReport& r) {
   Json j = Json::object();
   j["scenario"] = r.scenarioName;
   j["method"] = methodName(r.method);
-  j["integrator"] = integratorName(sim.integrator);
+  j["integrator"] = integratorName(sim.integrator.kind);
   j["dt"] = sim.integrator.dt;
   j["duration"] = sim.duration;
   j["output_every"] = sim.outputEvery;

@@ -95,14 +95,8 @@ std::unique_ptr<History> simulate(const System& s, std::optional<double> duratio
                                   std::optional<Array> x0) {
   const SimulationSettings& sim = s.scenario.simulation;
   IntegratorSettings settings = sim.integrator;
-  if (integrator) {
-    if (*integrator == "rk4") {
-      settings.kind = IntegratorSettings::Kind::kRK4;
-    } else if (*integrator == "rkf45") {
-      settings.kind = IntegratorSettings::Kind::kRKF45;
-    } else {
-      throw InputError("integrator: unknown integrator '" + *integrator + "' (expected rk4 or rkf45)");
-    }
+  if (integrator && !parseIntegratorName(*integrator, &settings.kind)) {
+    throw InputError("integrator: unknown integrator '" + *integrator + "' (expected rk4 or rkf45)");
   }
   if (dt) settings.dt = *dt;
   if (relTol) settings.relTol = *relTol;

@@ -230,4 +230,18 @@ IntegrationStats integrate(const Model& model, Method method, const IntegratorSe
   return integrate(f, settings, duration, outputEvery, x, output, stopRequested);
 }
 
+const char* integratorName(IntegratorSettings::Kind kind) {
+  return kind == IntegratorSettings::Kind::kRK4 ? "rk4" : "rkf45";
+}
+
+bool parseIntegratorName(std::string_view name, IntegratorSettings::Kind* kind) {
+  for (const auto k : {IntegratorSettings::Kind::kRK4, IntegratorSettings::Kind::kRKF45}) {
+    if (name == integratorName(k)) {
+      *kind = k;
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace backsub

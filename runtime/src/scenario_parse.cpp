@@ -202,11 +202,7 @@ void readSimulation(const json& j, Scenario* s) {
       fail(path, std::string("must be \"rk4\" or \"rkf45\", not ") + kindOf(*integrator));
     }
     const std::string& name = integrator->get_ref<const std::string&>();
-    if (name == "rk4") {
-      sim.integrator.kind = IntegratorSettings::Kind::kRK4;
-    } else if (name == "rkf45") {
-      sim.integrator.kind = IntegratorSettings::Kind::kRKF45;
-    } else {
+    if (!parseIntegratorName(name, &sim.integrator.kind)) {
       fail(path, "unknown integrator \"" + name + "\" (expected \"rk4\" or \"rkf45\")");
     }
   }

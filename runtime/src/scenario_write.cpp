@@ -95,8 +95,8 @@ std::string scenarioToJson(const Scenario& s) {
       << "}";
   if (s.mu != 0) out << ",\n  \"gravity\": {\"mu\": " << value(s.mu) << "}";
   const SimulationSettings& sim = s.simulation;
-  const bool rk4 = sim.integrator.kind == IntegratorSettings::Kind::kRK4;
-  out << ",\n  \"simulation\": {\"integrator\": \"" << (rk4 ? "rk4" : "rkf45") << "\", \"dt\": "
+  out << ",\n  \"simulation\": {\"integrator\": \"" << integratorName(sim.integrator.kind)
+      << "\", \"dt\": "
       << value(sim.integrator.dt) << ", \"duration\": " << value(sim.duration)
       << ", \"output_every\": " << sim.outputEvery << ",\n                 \"rel_tol\": "
       << value(sim.integrator.relTol) << ", \"abs_tol\": " << value(sim.integrator.absTol) << "}";

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <csignal>
 #include <functional>
+#include <string_view>
 
 #include <backsub/evaluator.h>
 
@@ -15,6 +16,11 @@ struct IntegratorSettings {
   double relTol = 1e-10;    // RKF45 only
   double absTol = 1e-12;    // RKF45 only
 };
+
+// The integrators' names in scenario files and messages: "rk4", "rkf45".
+const char* integratorName(IntegratorSettings::Kind kind);
+// False when no integrator is called `name`.
+bool parseIntegratorName(std::string_view name, IntegratorSettings::Kind* kind);
 
 // Called at t = 0 and at every output time with the state there. Return false to stop early.
 using OutputCallback = std::function<bool(double t, const Eigen::VectorXd& x)>;
