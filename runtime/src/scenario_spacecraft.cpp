@@ -9,7 +9,7 @@ namespace backsub {
 Model buildModel(const Scenario& s) {
   Model model(s.hub);
   s.forEachList([&](const auto& list) {
-    for (const auto& e : list) model.add<std::decay_t<decltype(e)>::template Of>(e.params);
+    for (const auto& e : list) model.add(typename std::decay_t<decltype(e)>::Tag{}, e.params);
   });
   model.setExternalLoads(s.force_B, s.torque_B);
   model.setGravity(s.mu);
@@ -23,7 +23,7 @@ Eigen::VectorXd initialState(const Scenario& s, const Model& model) {
     using E = std::decay_t<decltype(list[0])>;
     constexpr int n = E::Type::kNumCoords;
     for (std::size_t i = 0; i < list.size(); ++i) {
-      const Eigen::Index offset = L.coordinates<E::template Of>(i);
+      const Eigen::Index offset = L.coordinates(typename E::Tag{}, i);
       x.segment<n>(offset) = list[i].q;
       x.segment<n>(offset + n) = list[i].qDot;
     }
@@ -38,7 +38,7 @@ void setInitialState(Scenario* s, const Model& model, const Eigen::VectorXd& x) 
     using E = std::decay_t<decltype(list[0])>;
     constexpr int n = E::Type::kNumCoords;
     for (std::size_t i = 0; i < list.size(); ++i) {
-      const Eigen::Index offset = L.coordinates<E::template Of>(i);
+      const Eigen::Index offset = L.coordinates(typename E::Tag{}, i);
       list[i].q = x.segment<n>(offset);
       list[i].qDot = x.segment<n>(offset + n);
     }

@@ -21,8 +21,7 @@ namespace backsub {
 // One effector of generated type T with its initial coordinates and rates.
 template <template <typename> class T>
 struct EffectorState {
-  template <typename Scalar>
-  using Of = T<Scalar>;
+  using Tag = EffectorTag<T>;
   using Type = T<double>;
   typename Type::Params params;
   typename Type::Coords q = Type::Coords::Zero();
