@@ -56,22 +56,15 @@ std::vector<std::string> lines(const std::string& text) {
   return result;
 }
 
-RunResult runBacksub(const std::vector<std::string>& args, const std::string& input,
-                     const RunOptions& options) {
-  // Output goes to files of a directory of its own, so the caller's directory only holds what
-  // backsub itself wrote.
-  const TempDir capture;
-  const std::string outPath = capture.file("stdout"), errPath = capture.file("stderr");
-  const std::string inPath = input.empty() ? "/dev/null" : capture.file("stdin");
-  if (!input.empty()) writeFile(inPath, input);
-
+pid_t spawnBacksub(const std::vector<std::string>& args, const std::string& stdinPath,
+                   const std::string& stdoutPath, const std::string& stderrPath,
+                   const std::string& cwd) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, inPath.c_str(), O_RDONLY, 0);
-  const std::string& stdoutPath = options.stdoutPath.empty() ? outPath : options.stdoutPath;
+  posix_spawn_file_actions_addopen(&actions, 0, stdinPath.c_str(), O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 1, stdoutPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (!options.cwd.empty()) posix_spawn_file_actions_addchdir_np(&actions, options.cwd.c_str());
+  posix_spawn_file_actions_addopen(&actions, 2, stderrPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
   std::vector<std::string> argStrings{BACKSUB_EXE};
   argStrings.insert(argStrings.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -81,6 +74,20 @@ RunResult runBacksub(const std::vector<std::string>& args, const std::string& in
   const int spawnError = posix_spawn(&pid, BACKSUB_EXE, &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (spawnError != 0) throw std::runtime_error("cannot run " + std::string(BACKSUB_EXE));
+  return pid;
+}
+
+RunResult runBacksub(const std::vector<std::string>& args, const std::string& input,
+                     const RunOptions& options) {
+  // Output goes to files of a directory of its own, so the caller's directory only holds what
+  // backsub itself wrote.
+  const TempDir capture;
+  const std::string outPath = capture.file("stdout"), errPath = capture.file("stderr");
+  const std::string inPath = input.empty() ? "/dev/null" : capture.file("stdin");
+  if (!input.empty()) writeFile(inPath, input);
+
+  const pid_t pid = spawnBacksub(args, inPath, options.stdoutPath.empty() ? outPath : options.stdoutPath,
+                                 errPath, options.cwd);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0) {
   }

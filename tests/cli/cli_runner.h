@@ -1,6 +1,8 @@
 #pragma once
 // Runs the real backsub binary and inspects what it leaves on disk.
 
+#include <sys/types.h>
+
 #include <string>
 #include <vector>
 
@@ -16,6 +18,12 @@ struct RunOptions {
   std::string cwd;         // empty: the test's own working directory
   std::string stdoutPath;  // empty: captured into RunResult::out
 };
+
+// Starts BACKSUB_EXE with args and its standard streams on these files (stdout and stderr are
+// created or truncated), in `cwd` (empty: this directory); the caller waits for the pid.
+pid_t spawnBacksub(const std::vector<std::string>& args, const std::string& stdinPath = "/dev/null",
+                   const std::string& stdoutPath = "/dev/null",
+                   const std::string& stderrPath = "/dev/null", const std::string& cwd = "");
 
 // Runs BACKSUB_EXE with args; stdin is `input` (empty: /dev/null).
 RunResult runBacksub(const std::vector<std::string>& args, const std::string& input = "",

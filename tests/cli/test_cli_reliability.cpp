@@ -44,24 +44,6 @@ json shortRun(double duration) {
   return s;
 }
 
-pid_t spawnBacksub(const std::vector<std::string>& args) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  std::vector<std::string> strings{BACKSUB_EXE};
-  strings.insert(strings.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : strings) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int error = posix_spawn(&pid, BACKSUB_EXE, &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (error != 0) throw std::runtime_error("cannot run backsub");
-  return pid;
-}
-
 // Exit status as the shell reports it; SIGKILLs and fails a run that outlives `patience` (a
 // hang, not a timing claim: the runs here stop within milliseconds of their signal).
 int waitFor(pid_t pid, std::chrono::seconds patience = std::chrono::seconds(60)) {
