@@ -58,11 +58,22 @@ def load_models() -> list[Model]:
     models = []
     for info in sorted(pkgutil.iter_modules(package.__path__), key=lambda i: i.name):
         module = importlib.import_module(f"generator.models.{info.name}")
-        model = module.build()
-        model.check()
-        model.source = f"generator/models/{info.name}.py"
-        models.append(model)
+        for model in built_models(module):
+            model.check()
+            model.source = f"generator/models/{info.name}.py"
+            models.append(model)
+    names = [m.type_name for m in models]
+    twice = sorted({name for name in names if names.count(name) > 1})
+    if twice:
+        raise ValueError(f"type(s) declared by more than one model: {', '.join(twice)}")
     return sorted(models, key=lambda m: (not m.is_hub, m.order, m.type_name))
+
+
+def built_models(module) -> list[Model]:
+    """A model module's `build()`: one Model, or a list of them (a family such as chains of
+    several lengths, one line each)."""
+    built = module.build()
+    return list(built) if isinstance(built, (list, tuple)) else [built]
 
 
 def _symbol_names(model: Model) -> dict:

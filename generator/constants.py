@@ -15,9 +15,20 @@ class ConstantPool:
         self._parameters = frozenset(parameter_symbols)
         self._symbols: dict = {}  # expression -> constant symbol, in order of discovery
         self._hoisted: dict = {}  # memo: expression -> hoisted expression
+        self._constant_memo: dict = {}  # memo: expression -> parameter-only?
 
     def _is_constant(self, expr) -> bool:
-        return expr.free_symbols <= self._parameters
+        # Bottom-up with a memo: free_symbols recomputed per subtree would be quadratic.
+        known = self._constant_memo.get(expr)
+        if known is None:
+            if expr.is_Symbol:
+                known = expr in self._parameters
+            elif expr.is_Atom:
+                known = not expr.free_symbols
+            else:
+                known = all(self._is_constant(a) for a in expr.args)
+            self._constant_memo[expr] = known
+        return known
 
     def _constant(self, expr):
         if expr.is_Atom:

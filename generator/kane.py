@@ -85,6 +85,15 @@ def derive(model: Model) -> Derivation:
 
     for i, c in enumerate(model.coordinates):
         f[6 + i] += -sp.diff(model.potential, c.q) + model.nonconservative.get(c.name, 0)
+    # An internal torque pair T (on `on`, -T on `against`) does virtual work T . delta(omega_rel):
+    # its generalized forces are T projected on the partial angular velocities of the relative
+    # motion. The hub's speeds move both members alike, so their rows get nothing.
+    for torque in model.torques:
+        omega_rel = torque.on.omega_FB_B
+        if torque.against is not None:
+            omega_rel = omega_rel - torque.against.omega_FB_B
+        if n:
+            f[6:, :] += omega_rel.jacobian(u).T * torque.torque_B
 
     kane_terms = {
         "M_hh": M[:6, :6],

@@ -45,6 +45,15 @@ class Body:
     dcm_FB: sp.Matrix        # body frame F from B (identity for a particle)
     omega_FB_B: sp.Matrix    # angular velocity of F relative to B, B components, linear in rates
     inertia_F: sp.Matrix     # inertia about the center of mass, F components (zero for a particle)
+    # How F was reached from B: dcm_FB = factors[-1] * ... * factors[0], each factor a constant
+    # mounting dcm or one elementary rotation (for derivations that want the chain, not the
+    # product; the engine uses dcm_FB and omega_FB_B).
+    factors: tuple = ()
+
+
+def _vanishes(expr) -> bool:
+    entries = list(expr) if isinstance(expr, sp.MatrixBase) else [expr]
+    return all(sp.simplify(e) == 0 for e in entries)
 
 
 def _elementary_rotation(axis: int, angle: sp.Expr) -> sp.Matrix:
@@ -60,22 +69,45 @@ def _elementary_rotation(axis: int, angle: sp.Expr) -> sp.Matrix:
 
 
 @dataclass
+class Torque:
+    """An internal torque pair: torque_B (B components) on the bodies moving with `on`, and its
+    reaction on those moving with `against` (the hub when None)."""
+    torque_B: sp.Matrix
+    on: "Frame"
+    against: "Frame | None"
+
+
+@dataclass
 class Frame:
-    """A frame F known by dcm_FB and its angular velocity relative to B (B components)."""
+    """A frame F known by dcm_FB and its angular velocity relative to B (B components). `factors`
+    records how it was built: dcm_FB = factors[-1] * ... * factors[0] (see Body.factors)."""
     dcm_FB: sp.Matrix
     omega_FB_B: sp.Matrix
     model: "Model" = field(repr=False)
+    factors: tuple = field(default=(), repr=False)
 
     def rotated(self, axis: int, angle: sp.Expr) -> "Frame":
         """The frame reached by rotating this one by `angle` (a coordinate) about its own axis."""
         axis_B = self.axis_B(axis)
         angle_rate = sum((sp.diff(angle, c.q) * c.u for c in self.model.coordinates), sp.Integer(0))
-        return Frame(_elementary_rotation(axis, angle) * self.dcm_FB,
-                     self.omega_FB_B + angle_rate * axis_B, self.model)
+        rotation = _elementary_rotation(axis, angle)
+        return Frame(rotation * self.dcm_FB, self.omega_FB_B + angle_rate * axis_B, self.model,
+                     self.factors + (rotation,))
+
+    def fixed(self, dcm_CF: sp.Matrix) -> "Frame":
+        """A frame C fixed in this one (dcm_CF from this frame F to C): it turns with F, so a
+        second rotation axis can be carried by a moving frame (`F.fixed(dcm).rotated(3, q)`)."""
+        return Frame(sp.Matrix(dcm_CF) * self.dcm_FB, self.omega_FB_B, self.model,
+                     self.factors + (sp.Matrix(dcm_CF),))
 
     def axis_B(self, axis: int) -> sp.Matrix:
         """Unit vector `axis` (1, 2 or 3) of this frame in B components."""
         return self.dcm_FB[axis - 1, :].T
+
+    def to_B(self, v_F: sp.Matrix) -> sp.Matrix:
+        """B components of a vector given in this frame's components (a point fixed in a moving
+        body: `origin_B + F.to_B(r_F)`)."""
+        return self.dcm_FB.T * sp.Matrix(v_F)
 
 
 class Model:
@@ -90,6 +122,7 @@ class Model:
         self.bodies: list[Body] = []
         self.potential = sp.Integer(0)
         self.nonconservative: dict[str, sp.Expr] = {}
+        self.torques: list[Torque] = []
 
     # --- parameters -------------------------------------------------------------------------
     def _add(self, name, shape, rule, doc, value, role=NO_ROLE):
@@ -123,15 +156,21 @@ class Model:
         return Frame(sp.eye(3), sp.zeros(3, 1), self)
 
     def fixed_frame(self, dcm_FB: sp.Matrix) -> Frame:
-        return Frame(sp.Matrix(dcm_FB), sp.zeros(3, 1), self)
+        return Frame(sp.Matrix(dcm_FB), sp.zeros(3, 1), self, (sp.Matrix(dcm_FB),))
 
     def rigid_body(self, name: str, mass, inertia_F: sp.Matrix, frame: Frame, r_B: sp.Matrix):
         self.bodies.append(Body(name, mass, sp.Matrix(r_B), frame.dcm_FB, frame.omega_FB_B,
-                                sp.Matrix(inertia_F)))
+                                sp.Matrix(inertia_F), frame.factors))
 
     def particle(self, name: str, mass, r_B: sp.Matrix):
         self.bodies.append(Body(name, mass, sp.Matrix(r_B), sp.eye(3), sp.zeros(3, 1),
                                 sp.zeros(3, 3)))
+
+    def rate(self, expr):
+        """Time derivative as seen from B of an expression in this model's coordinates (a position
+        r_B gives the velocity relative to B, r_B')."""
+        zero = sp.zeros(*expr.shape) if isinstance(expr, sp.MatrixBase) else sp.Integer(0)
+        return sum((sp.diff(expr, c.q) * c.u for c in self.coordinates), zero)
 
     # --- internal loads -----------------------------------------------------------------------
     def add_potential(self, energy: sp.Expr):
@@ -144,17 +183,40 @@ class Model:
         self.nonconservative[coordinate.name] = self.nonconservative.get(
             coordinate.name, sp.Integer(0)) + force
 
+    def add_torque(self, torque_B: sp.Matrix, on: Frame, against: Frame | None = None):
+        """A nonconservative internal torque (a damper or motor between two bodies): torque_B, in
+        B components, acts on the bodies moving with frame `on` and its reaction on those moving
+        with `against` (default: the hub). The engine turns it into generalized forces through the
+        partial angular velocities of `on` relative to `against`, so a torque about a pivot is
+        declared as what it is (r x F), not pre-projected onto the coordinates. Its parameters
+        must be declared with role DAMPER or ACTUATOR, as for add_generalized_force."""
+        for frame in (on, against):
+            if frame is not None and frame.model is not self:
+                raise ValueError(f"{self.type_name}: a torque on a frame of another model")
+        self.torques.append(Torque(sp.Matrix(torque_B), on, against))
+
+    def _loads(self):
+        """(description, expression) of every nonconservative load."""
+        out = [(f"the nonconservative force on {name}", force)
+               for name, force in self.nonconservative.items()]
+        out += [(f"torque {i}", sp.Matrix(t.torque_B)) for i, t in enumerate(self.torques)]
+        return out
+
     def check(self):
         """Declaration errors that would otherwise surface as wrong physics."""
-        roles = {p.value: p for p in self.params if p.shape == SCALAR}
-        for name, force in self.nonconservative.items():
-            for symbol in force.free_symbols & set(roles):
-                if roles[symbol].role == NO_ROLE:
-                    raise ValueError(f"{self.type_name}: parameter {roles[symbol].name} appears in "
-                                     f"the nonconservative force on {name} but has no role "
-                                     "(DAMPER or ACTUATOR)")
+        scalars = {p.value: p for p in self.params if p.shape == SCALAR}
+        switched = {p.value: 0 for p in self.params if p.role != NO_ROLE}
+        for what, load in self._loads():
+            # Generic tests switch loads off by zeroing their DAMPER and ACTUATOR parameters: each
+            # load must vanish then (a geometric factor such as a moment arm may appear in it).
+            if not _vanishes(sp.sympify(load).xreplace(switched)):
+                stray = sorted(scalars[s].name for s in load.free_symbols & set(scalars)
+                               if scalars[s].role == NO_ROLE)
+                raise ValueError(f"{self.type_name}: {what} does not vanish with its DAMPER and "
+                                 f"ACTUATOR parameters zero (parameters without a role in it: "
+                                 f"{', '.join(stray) or 'none'})")
         for p in self.params:
-            if p.role != NO_ROLE and not any(p.value in f.free_symbols
-                                             for f in self.nonconservative.values()):
+            if p.role != NO_ROLE and not any(p.value in sp.sympify(load).free_symbols
+                                             for _, load in self._loads()):
                 raise ValueError(f"{self.type_name}: parameter {p.name} has role {p.role} but "
-                                 "appears in no nonconservative force")
+                                 "appears in no nonconservative load")

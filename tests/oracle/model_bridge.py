@@ -2,11 +2,14 @@
 
 What is taken from the model file (the model author's *declarations*, SPEC-level facts):
   parameters (name, shape, rule), coordinates, and per body: mass, r_B (center of mass from B, B
-  components), dcm_FB (body frame), inertia_F (about the center of mass, F components); the
-  potential energy and the nonconservative generalized forces.
+  components), dcm_FB (body frame, with the chain of constant and elementary-rotation factors it
+  was built from), inertia_F (about the center of mass, F components); the potential energy, the
+  nonconservative generalized forces, and each internal torque (B components) with the frames it
+  acts on.
 What is NOT taken from it, but derived here independently by sympy.physics.mechanics:
-  every velocity (time derivative of the position in N), every angular velocity (SymPy's own
-  derivation from the orientation set with orient_explicit; the model's omega_FB_B, which the
+  every velocity (time derivative of the position in N), every angular velocity (derived from
+  the orientation set with orient_explicit, link by link along the chain of factors, from each
+  link's dcm's time derivative, and composed by SymPy; the model's omega_FB_B, which the
   generator's engine uses, is deliberately ignored so that it is checked), partial velocities,
   accelerations, Kane's mass matrix and forcing, kinetic energy and angular momentum.
 Nothing of the generator's engine (generator/kane.py, codegen.py, generated/) is imported: the
@@ -34,6 +37,10 @@ other row, because
   and parameters, which is what (1) needs.  The sign convention of KanesMethod.forcing (forcing
   = Fr + ..., so a generalized active force adds with a plus sign) is checked numerically in
   check_sympy_conventions().
+Internal torque pairs (the model's add_torque: a torque on the bodies moving with one frame and
+its reaction on another frame, or the hub) are not projected by the model: they go to KanesMethod
+as loads on those two frames (built as the bodies' frames are), so the generalized forces come
+from SymPy's own partial angular velocities.
 
 Diagnostics: per body, SymPy's kinetic_energy and angular_momentum about the inertial origin O
 (N components), mass, position and velocity; the system quantities are summed numerically, with
@@ -61,9 +68,39 @@ import sympy as sp
 from sympy.core.function import AppliedUndef
 from sympy.physics.mechanics import (KanesMethod, Particle, Point, ReferenceFrame, RigidBody,
                                      dynamicsymbols)
-from sympy.physics.vector import express
+from sympy.physics.vector import Dyadic, Vector, express
+import sympy.physics.mechanics.kane as _kane_module
 
 mpmath.mp.dps = 40
+
+
+def _fast_msubs(msubs):
+    """KanesMethod (SymPy 1.11) substitutes with msubs, which rebuilds and re-evaluates every node
+    of the expression tree, even where nothing is substituted (it does so with an empty dict for
+    the auxiliary speeds on every partial velocity, acceleration and inertia term): most of the
+    derivation time for the larger effectors. KanesMethod's dicts map derivatives (q' -> u,
+    q'' -> u', u' -> 0, auxiliary speeds) to expressions; xreplace makes the same replacements,
+    rebuilding only what changes. (msubs leaves the inside of a Derivative alone; no key here is
+    a part of a Derivative other than itself: they are whole first or second time derivatives.)
+    The comparisons against the runtime check the result in any case."""
+    def wrapped(expr, *sub_dicts, smart=False, **kwargs):
+        if smart or kwargs:
+            return msubs(expr, *sub_dicts, smart=smart, **kwargs)
+        merged = {}
+        for d in sub_dicts:
+            merged.update(d)
+        if not merged:
+            return expr
+        if isinstance(expr, (sp.MatrixBase, Vector, Dyadic)):
+            return expr.applyfunc(lambda x: sp.sympify(x).xreplace(merged))
+        return sp.sympify(expr).xreplace(merged)
+    wrapped.fast_msubs = True
+    wrapped.__wrapped__ = msubs
+    return wrapped
+
+
+if not getattr(_kane_module.msubs, "fast_msubs", False):
+    _kane_module.msubs = _fast_msubs(_kane_module.msubs)
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -94,14 +131,29 @@ def load_models(repo=REPO):
     builders = {}
     for info in sorted(pkgutil.iter_modules(package.__path__), key=lambda i: i.name):
         module = importlib.import_module(f"generator.models.{info.name}")
-        model = module.build()
-        if model.type_name in builders:
-            raise RuntimeError(f"two model files declare type {model.type_name}")
-        builders[model.type_name] = module.build
+        for index, model in enumerate(_built(module)):
+            if model.type_name in builders:
+                raise RuntimeError(f"two model declarations name type {model.type_name}")
+            builders[model.type_name] = _builder(module, index, model.type_name)
     engine = [m for m in ("generator.kane", "generator.codegen", "generator.printer")
               if m in sys.modules]
     assert not engine, f"the oracle must not load the generator's engine: {engine}"
     return builders
+
+
+def _built(module):
+    """A model file's build(): one Model, or a list of them (a family, e.g. chain lengths)."""
+    built = module.build()
+    return list(built) if isinstance(built, (list, tuple)) else [built]
+
+
+def _builder(module, index, type_name):
+    """A function returning a fresh Model of one type of a model file."""
+    def build():
+        model = _built(module)[index]
+        assert model.type_name == type_name, (model.type_name, type_name)
+        return model
+    return build
 
 
 # ------------------------------------------------------------------ random valid values
@@ -229,6 +281,19 @@ def check_param_value(param, value, tol=1e-12):
 
 
 # ------------------------------------------------------------------ the symbolic system
+class _Frame(ReferenceFrame):
+    """A ReferenceFrame whose orient_explicit derives the angular velocity from the dcm's time
+    derivative exactly as SymPy's does (w~ = C' C^T, C = parent.dcm(child)), but without SymPy's
+    expand + trigsimp of each component: on a product of several rotations with symbolic mounting
+    matrices (a panel of a chain, a wheel in a gimbal) that simplification takes minutes, and the
+    numbers are the same (to the orthonormality of the rotation parameters, as before)."""
+
+    def _w_diff_dcm(self, otherframe):
+        dcm = otherframe.dcm(self)
+        w = dcm.diff(dynamicsymbols._t) * dcm.T
+        return Vector([(sp.Matrix([w[2, 1], w[0, 2], w[1, 0]]), otherframe)])
+
+
 def _vec(frame, comps):
     return comps[0] * frame.x + comps[1] * frame.y + comps[2] * frame.z
 
@@ -279,7 +344,7 @@ def omega_discrepancies(model, rng):
         num[c.q], num[c.u] = coords[c.name], coords[c.name + "_dot"]
     out = {}
     for body in model.bodies:
-        F = ReferenceFrame("F")
+        F = _Frame("F")
         F.orient_explicit(B, sp.Matrix(body.dcm_FB).xreplace(qd).T)
         w = F.ang_vel_in(B).to_matrix(B).subs(qdot_u).xreplace(back)
         d = (w - sp.Matrix(body.omega_FB_B)).xreplace(num).evalf(30)
@@ -386,6 +451,7 @@ class KaneSystem:
         self.qdot_u = qdot_u
 
         # ---- bodies
+        self._frames = {}  # (instance, frame-chain prefix) -> ReferenceFrame, shared
         bodies = []
         self.body_info = []  # (instance key, body name, sympy body)
         for inst in [self.hub] + self.instances:
@@ -393,6 +459,21 @@ class KaneSystem:
                 bodies.append(self._body(inst, body, N, B, O, Bp))
                 self.body_info.append((inst.key, body.name, bodies[-1]))
         loads = [(Bp, _vec(B, F_B)), (B, _vec(B, L_B))]
+
+        # ---- internal torque pairs (add_torque): applied as what they are, a torque on the frame
+        # `on` and its reaction on `against` (the hub by default), with SymPy deriving those
+        # frames' angular velocities from their orientation; the model's omega is not used.
+        for inst in self.instances:
+            own = set(inst.q) | set(inst.u) | set(inst.rename.values())
+            for i, torque in enumerate(inst.model.torques):
+                T = inst.sub(torque.torque_B)
+                self._assert_own(T, own, f"{inst.model.type_name} torque {i}")
+                on = self._frame(inst, torque.on.factors, torque.on.dcm_FB,
+                                 f"{inst.key}_torque{i}_on", B)
+                against = B if torque.against is None else self._frame(
+                    inst, torque.against.factors, torque.against.dcm_FB,
+                    f"{inst.key}_torque{i}_against", B)
+                loads += [(on, _vec(B, T)), (against, -_vec(B, T))]
 
         # ---- internal loads as generalized forces on each instance's own coordinates
         Q = sp.zeros(len(u), 1)
@@ -452,8 +533,13 @@ class KaneSystem:
             self._layout.append((name, e.shape, len(flat)))
             flat.extend(e)
         self.n_outputs = len(flat)
-        self.ops = sum(sp.count_ops(e) for e in flat)
-        self._func = sp.lambdify(self.args, flat, modules="mpmath", cse=True)
+        # The joint CSE first, then lambdify of the reduced expressions with those replacements:
+        # lambdify writes str() of whatever it is given into the function's docstring, which for
+        # the unreduced outputs of a large system takes longer than everything else here.
+        replacements, reduced = sp.cse(flat, order="none")
+        self.ops = sum(sp.count_ops(e) for _, e in replacements) + sum(sp.count_ops(e) for e in reduced)
+        self._func = sp.lambdify(self.args, reduced, modules="mpmath",
+                                 cse=lambda exprs: (replacements, exprs))
         self.setup_seconds = time.perf_counter() - t0
 
     @staticmethod
@@ -462,19 +548,38 @@ class KaneSystem:
                  and a != dynamicsymbols._t}
         assert not stray, f"{what} depends on something not its own: {stray}"
 
+    def _frame(self, inst, factors, dcm_FB, name, B):
+        """The frame of a model's dcm_FB (B itself for the identity), built as the model built it:
+        a chain of frames, one link per factor (a constant mounting dcm or one elementary
+        rotation; dcm_FB = factors[-1] * ... * factors[0]), shared by the bodies and torques of an
+        effector that share a prefix. Each link is oriented with orient_explicit, which derives its
+        angular velocity from the time derivative of the link's dcm (_Frame: SymPy's formula,
+        without SymPy's simplification of the result), and SymPy composes them along the chain.
+        (Orienting by the whole product would do the same, but SymPy's simplification of a
+        product of several rotations with symbolic mounting matrices takes minutes.)"""
+        factors = list(factors) or ([dcm_FB] if sp.Matrix(dcm_FB) != sp.eye(3) else [])
+        product = sp.eye(3)
+        for f in factors:
+            product = sp.Matrix(f) * product
+        assert product == sp.Matrix(dcm_FB), f"{name}: the frame's factors do not multiply to its dcm_FB"
+        F = B
+        for i in range(len(factors)):
+            key = (inst.key, tuple(id(f) for f in factors[:i + 1]))
+            if key not in self._frames:
+                link = _Frame(f"{name}_{i}")
+                # orient_explicit(parent, M) sets parent.dcm(child) = M, i.e. link.dcm(F) = M^T; we
+                # want link.dcm(F) = the factor (rows: the link's unit vectors in F components).
+                # SymPy derives the link's angular velocity from the dcm's time derivative
+                # (checked in check_sympy_conventions); the speeds then replace the rates.
+                link.orient_explicit(F, inst.sub(factors[i]).T)
+                link.set_ang_vel(F, link.ang_vel_in(F).subs(self.qdot_u))
+                self._frames[key] = link
+            F = self._frames[key]
+        return F
+
     def _body(self, inst, body, N, B, O, Bp):
         name = f"{inst.key}.{body.name}"
-        dcm = inst.sub(body.dcm_FB)
-        if dcm == sp.eye(3):
-            F = B
-        else:
-            F = ReferenceFrame(name.replace(".", "_"))
-            # orient_explicit(parent, M) sets parent.dcm(child) = M, i.e. F.dcm(B) = M^T; we want
-            # F.dcm(B) = dcm_FB (rows: F's unit vectors in B components).  SymPy derives F's
-            # angular velocity from the time derivative of the dcm (checked in
-            # check_sympy_conventions); the speeds then replace the coordinate rates.
-            F.orient_explicit(B, dcm.T)
-            F.set_ang_vel(B, F.ang_vel_in(B).subs(self.qdot_u))
+        F = self._frame(inst, body.factors, body.dcm_FB, name.replace(".", "_"), B)
         P = Point(name)
         P.set_pos(Bp, _vec(B, inst.sub(body.r_B)))
         # Velocity: the time derivative of the position from the inertial origin, in N (SymPy
@@ -556,13 +661,22 @@ def check_sympy_conventions():
     C.orient_axis(A, A.z, b)
     # orient_explicit(parent, M): child.dcm(parent) == M^T, and SymPy derives the angular velocity
     # from the dcm's time derivative: same as for the chained axis rotations.
-    E = ReferenceFrame("E")
-    E.orient_explicit(N, C.dcm(N).T)
-    assert sp.simplify(E.dcm(N) - C.dcm(N)) == sp.zeros(3, 3)
+    # (SymPy's ReferenceFrame and _Frame, its form without the simplification, which the system's
+    # frame links and omega_discrepancies use.) A chain of two orient_explicit links composes like
+    # the chained axis rotations too.
     w_axis = _ncomp(C.ang_vel_in(N), N).subs(vals)
-    w_dcm = _ncomp(E.ang_vel_in(N), N).subs(vals)
-    assert max(abs(float(x)) for x in (w_axis - w_dcm)) < 1e-14, (w_axis, w_dcm)
     assert sum(float(x) ** 2 for x in w_axis) > 0.1  # not trivially zero
+    for kind in (ReferenceFrame, _Frame):
+        E = kind("E")
+        E.orient_explicit(N, C.dcm(N).T)
+        assert sp.simplify(E.dcm(N) - C.dcm(N)) == sp.zeros(3, 3)
+        w_dcm = _ncomp(E.ang_vel_in(N), N).subs(vals)
+        assert max(abs(float(x)) for x in (w_axis - w_dcm)) < 1e-14, (kind, w_axis, w_dcm)
+    L1, L2 = _Frame("L1"), _Frame("L2")
+    L1.orient_explicit(N, A.dcm(N).T)
+    L2.orient_explicit(L1, C.dcm(A).T)
+    w_chain = _ncomp(L2.ang_vel_in(N), N).subs(vals)
+    assert max(abs(float(x)) for x in (w_axis - w_chain)) < 1e-14, (w_axis, w_chain)
     # dcm rows are the child's unit vectors in the parent's components
     assert sp.simplify(express(E.x, N).dot(N.z) - E.dcm(N)[0, 2]) == 0
     # KanesMethod.forcing = Fr + (nonlinear part of Fr*): a 1-DOF particle with force -k x along
@@ -577,3 +691,31 @@ def check_sympy_conventions():
     kane = KanesMethod(N, q_ind=[x], u_ind=[v], kd_eqs=[x.diff(t) - v])
     kane.kanes_equations([Particle("p", P, m)], [(P, -k * x * N.x)])
     assert sp.simplify(kane.forcing[0] + k * x) == 0 and sp.simplify(kane.mass_matrix[0] - m) == 0
+    # The xreplace-based msubs that KanesMethod uses here (_fast_msubs) gives SymPy's own result:
+    # a rigid body on a rotating arm, with a torque that depends on the speeds, derived both ways.
+    fast = _kane_module.msubs
+    try:
+        results = []
+        for substitute in (fast, getattr(fast, "__wrapped__", None)):
+            assert substitute is not None, "_fast_msubs keeps the original msubs as __wrapped__"
+            _kane_module.msubs = substitute
+            q1, q2, u1, u2 = dynamicsymbols("q1 q2 u1 u2")
+            R = ReferenceFrame("R")
+            S = ReferenceFrame("S")
+            R.orient_axis(N, N.z, q1)
+            R.set_ang_vel(N, u1 * N.z)
+            S.orient_axis(R, R.x, q2)
+            S.set_ang_vel(R, u2 * R.x)
+            Q = Point("Q")
+            Q.set_pos(O, 2 * R.x + q2 * R.y)
+            Q.set_vel(N, Q.pos_from(O).dt(N).subs({q1.diff(t): u1, q2.diff(t): u2}))
+            body = RigidBody("b", Q, S, m, (sp.Symbol("Ia") * (S.x | S.x) + sp.Symbol("Ib") * (S.y | S.y)
+                                            + sp.Symbol("Ic") * (S.z | S.z), Q))
+            km = KanesMethod(N, q_ind=[q1, q2], u_ind=[u1, u2],
+                             kd_eqs=[q1.diff(t) - u1, q2.diff(t) - u2])
+            km.kanes_equations([body], [(S, -k * u2 * S.x + u1 * u2 * S.y)])
+            results.append((km.mass_matrix, km.forcing))
+        for a, b in zip(results[0], results[1]):
+            assert sp.simplify(a - b) == sp.zeros(*a.shape)
+    finally:
+        _kane_module.msubs = fast
