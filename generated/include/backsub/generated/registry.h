@@ -10,6 +10,11 @@
 #include "spinning_body.h"
 #include "translating_body.h"
 #include "dual_hinged_rigid_body.h"
+#include "hinged_rigid_body_chain_3.h"
+#include "hinged_rigid_body_chain_4.h"
+#include "spherical_pendulum.h"
+#include "spinning_body_two_dof.h"
+#include "vscmg.h"
 
 namespace backsub::gen {
 
@@ -19,7 +24,7 @@ struct EffectorTypeList {
 };
 
 // Every generated effector type, in generalized-speed order (hub speeds come first).
-using EffectorTypes = EffectorTypeList<HingedRigidBody, LinearSpringMassDamper, SpinningBody, TranslatingBody, DualHingedRigidBody>;
+using EffectorTypes = EffectorTypeList<HingedRigidBody, LinearSpringMassDamper, SpinningBody, TranslatingBody, DualHingedRigidBody, HingedRigidBodyChain3, HingedRigidBodyChain4, SphericalPendulum, SpinningBodyTwoDof, Vscmg>;
 
 template <typename Scalar>
 using Hub = RigidHub<Scalar>;
