@@ -1,6 +1,7 @@
 # Scenario loader unit tests (in process) and end-to-end tests of the `backsub` command.
 
-add_executable(backsub_scenario_tests test_scenario_loader.cpp test_scenario_generic.cpp)
+add_executable(backsub_scenario_tests test_scenario_loader.cpp test_scenario_generic.cpp
+                                      test_every_type_scenario.cpp)
 target_link_libraries(backsub_scenario_tests PRIVATE backsub::backsub nlohmann_json::nlohmann_json
                       GTest::gtest_main)
 target_compile_definitions(backsub_scenario_tests PRIVATE

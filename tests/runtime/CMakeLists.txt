@@ -16,6 +16,10 @@ backsub_runtime_test(runtime_tests
   test_analytic_spinning_body.cpp
   test_analytic_translating_body.cpp
   test_analytic_dual_hinged_rigid_body.cpp
+  test_analytic_hinged_rigid_body_chain.cpp
+  test_analytic_spherical_pendulum.cpp
+  test_analytic_spinning_body_two_dof.cpp
+  test_analytic_vscmg.cpp
   test_analytic_kinematics.cpp
   test_conservation.cpp
   test_equivalence.cpp

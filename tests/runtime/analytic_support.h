@@ -1,6 +1,8 @@
 // Helpers shared by the closed-form checks of the newer effector types
 // (test_analytic_spinning_body.cpp, test_analytic_translating_body.cpp,
-// test_analytic_dual_hinged_rigid_body.cpp, test_analytic_kinematics.cpp): the hubs, the reference
+// test_analytic_dual_hinged_rigid_body.cpp, test_analytic_kinematics.cpp,
+// test_analytic_hinged_rigid_body_chain.cpp, test_analytic_spherical_pendulum.cpp,
+// test_analytic_spinning_body_two_dof.cpp, test_analytic_vscmg.cpp): the hubs, the reference
 // bodies, the RK4 run, frequency measurement and the motor-power check.
 #pragma once
 
