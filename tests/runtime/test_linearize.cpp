@@ -120,11 +120,17 @@ TEST(Linearize, InputsAreNamedAsSpecSectionSix) {
   ASSERT_GE(names.size(), 6u);
   EXPECT_EQ(names[0], "force_B[0]");
   EXPECT_EQ(names[5], "torque_B[2]");
-  // The registry's actuators today: a motor torque per spinning body, a motor force per slider.
+  // The registry's actuators today, type by type in registry order, effector by effector: a motor
+  // torque per spinning body, a motor force per slider, two motor torques per two-axis spinning
+  // body, a gimbal and a wheel torque per VSCMG.
   const std::vector<std::string> actuators(names.begin() + 6, names.end());
   EXPECT_EQ(actuators, (std::vector<std::string>{
                            "spinning_bodies[0].motor_torque", "spinning_bodies[1].motor_torque",
-                           "translating_bodies[0].motor_force", "translating_bodies[1].motor_force"}));
+                           "translating_bodies[0].motor_force", "translating_bodies[1].motor_force",
+                           "spinning_bodies_two_dof[0].motor_torque1", "spinning_bodies_two_dof[0].motor_torque2",
+                           "spinning_bodies_two_dof[1].motor_torque1", "spinning_bodies_two_dof[1].motor_torque2",
+                           "vscmgs[0].gimbal_torque", "vscmgs[0].wheel_torque", "vscmgs[1].gimbal_torque",
+                           "vscmgs[1].wheel_torque"}));
 }
 
 // ---- closed forms: a free hub at rest, its center of mass at B, every body in the b1-b2 plane.
