@@ -25,6 +25,25 @@ void record(Drift* drift, double relative) {
   drift->maxRelative = std::max(drift->maxRelative, relative);
 }
 
+double magnitude(double v) { return v; }
+double magnitude(const Vec3& v) { return v.norm(); }
+
+// The conserved quantities the summary reports: f(text label, JSON key, Diagnostics member,
+// tracker member, shown only with gravity). The text shows a vector's norm, the JSON the vector.
+template <class F>
+void forEachQuantity(F&& f) {
+  using C = ConservationTracker;
+  f("total energy", "energy", &Diagnostics::totalEnergy, &C::energy, false);
+  f("angular momentum |H_N|", "angular_momentum_N", &Diagnostics::angularMomentum_N, &C::angularMomentum,
+    false);
+  f("rotational energy", "rotational_energy", &Diagnostics::rotationalEnergy, &C::rotationalEnergy, true);
+  f("rotational |H| about C", "rotational_angular_momentum_N", &Diagnostics::rotationalAngularMomentum_N,
+    &C::rotationalAngularMomentum, true);
+  f("orbital energy", "orbital_energy", &Diagnostics::orbitalEnergy, &C::orbitalEnergy, true);
+  f("orbital |H|", "orbital_angular_momentum_N", &Diagnostics::orbitalAngularMomentum_N,
+    &C::orbitalAngularMomentum, true);
+}
+
 std::string num(double v, const char* format = "%.6g") {
   char buf[64];
   std::snprintf(buf, sizeof buf, format, v);
@@ -112,14 +131,9 @@ void ConservationTracker::add(const Diagnostics& d) {
     started_ = true;
   }
   last_ = d;
-  record(&energy, relativeChange(initial_.totalEnergy, d.totalEnergy));
-  record(&angularMomentum, relativeChange(initial_.angularMomentum_N, d.angularMomentum_N));
-  record(&rotationalEnergy, relativeChange(initial_.rotationalEnergy, d.rotationalEnergy));
-  record(&rotationalAngularMomentum,
-         relativeChange(initial_.rotationalAngularMomentum_N, d.rotationalAngularMomentum_N));
-  record(&orbitalEnergy, relativeChange(initial_.orbitalEnergy, d.orbitalEnergy));
-  record(&orbitalAngularMomentum,
-         relativeChange(initial_.orbitalAngularMomentum_N, d.orbitalAngularMomentum_N));
+  forEachQuantity([&](const char*, const char*, auto value, auto drift, bool) {
+    record(&(this->*drift), relativeChange(initial_.*value, d.*value));
+  });
 }
 
 void printReport(const SimulationReport& r, std::ostream& out) {
@@ -149,19 +163,10 @@ void printReport(const SimulationReport& r, std::ostream& out) {
   out << "            sigma_BN   " << vec(hub.sigma_BN) << "\n";
   out << "            omega_BN_B " << vec(hub.omega_BN_B) << "\n";
   s.forEachList([&](const auto& list) { printList(list, out); });
-  printDrift(out, "total energy", c.initial().totalEnergy, c.last().totalEnergy, c.energy);
-  printDrift(out, "angular momentum |H_N|", c.initial().angularMomentum_N.norm(),
-             c.last().angularMomentum_N.norm(), c.angularMomentum);
-  if (s.mu > 0) {
-    printDrift(out, "rotational energy", c.initial().rotationalEnergy, c.last().rotationalEnergy,
-               c.rotationalEnergy);
-    printDrift(out, "rotational |H| about C", c.initial().rotationalAngularMomentum_N.norm(),
-               c.last().rotationalAngularMomentum_N.norm(), c.rotationalAngularMomentum);
-    printDrift(out, "orbital energy", c.initial().orbitalEnergy, c.last().orbitalEnergy,
-               c.orbitalEnergy);
-    printDrift(out, "orbital |H|", c.initial().orbitalAngularMomentum_N.norm(),
-               c.last().orbitalAngularMomentum_N.norm(), c.orbitalAngularMomentum);
-  }
+  forEachQuantity([&](const char* label, const char*, auto value, auto drift, bool withGravityOnly) {
+    if (withGravityOnly && !(s.mu > 0)) return;
+    printDrift(out, label, magnitude(c.initial().*value), magnitude(c.last().*value), c.*drift);
+  });
   if (!r.outPath.empty()) out << "wrote       " << r.outPath << " (time history)\n";
   if (!r.finalPath.empty()) out << "wrote       " << r.finalPath << " (final state)\n";
 }
@@ -195,21 +200,10 @@ Json reportJson(const SimulationReport& r) {
     using Entry = typename std::decay_t<decltype(list)>::value_type;
     j[Entry::Type::kListName] = listJson(list);
   });
-  j["energy"] = driftJson(c.initial().totalEnergy, c.last().totalEnergy, c.energy);
-  j["angular_momentum_N"] =
-      driftJson(c.initial().angularMomentum_N, c.last().angularMomentum_N, c.angularMomentum);
-  if (s.mu > 0) {
-    j["rotational_energy"] =
-        driftJson(c.initial().rotationalEnergy, c.last().rotationalEnergy, c.rotationalEnergy);
-    j["rotational_angular_momentum_N"] =
-        driftJson(c.initial().rotationalAngularMomentum_N, c.last().rotationalAngularMomentum_N,
-                  c.rotationalAngularMomentum);
-    j["orbital_energy"] =
-        driftJson(c.initial().orbitalEnergy, c.last().orbitalEnergy, c.orbitalEnergy);
-    j["orbital_angular_momentum_N"] =
-        driftJson(c.initial().orbitalAngularMomentum_N, c.last().orbitalAngularMomentum_N,
-                  c.orbitalAngularMomentum);
-  }
+  forEachQuantity([&](const char*, const char* key, auto value, auto drift, bool withGravityOnly) {
+    if (withGravityOnly && !(s.mu > 0)) return;
+    j[key] = driftJson(c.initial().*value, c.last().*value, c.*drift);
+  });
   j["outputs"] = Json{{"csv", r.outPath.empty() ? Json(nullptr) : Json(r.outPath)},
                       {"final", r.finalPath.empty() ? Json(nullptr) : Json(r.finalPath)}};
   return j;
