@@ -39,7 +39,8 @@ const char* usageText() {
   return R"(usage: backsub <command> [options]
 
 Multibody spacecraft dynamics by back-substitution: a rigid hub with any mix of the generated
-effector types (SPEC.md: physics and scenario format; docs/effector-types.md: every type).
+effector types. Documentation in docs/: cli.md (this command), scenario-format.md,
+conventions.md (frames and physics), effector-types.md (every type).
 
 commands:
   simulate [SCENARIO.json] [--out FILE.csv] [--final FILE.json] [--method M] [--json]
@@ -55,7 +56,7 @@ commands:
   linearize SCENARIO.json [--json] [--out FILE.npz|FILE.mat]
       The exact linear model xDot = A x + B u at the initial state (automatic differentiation)
       and its modes: frequency, damping, mode shape, hub-rotation participation.
-      --json             A, B and the modes as one JSON object (SPEC section 6)
+      --json             A, B and the modes as one JSON object (docs/linearization.md)
       --out FILE         A, B and the modes for NumPy (.npz) or MATLAB / scipy.io (.mat)
   help, --help
       This text.

@@ -1,5 +1,5 @@
 #pragma once
-// The backsub command line (SPEC section 5): options, and one function per subcommand.
+// The backsub command line (docs/cli.md): options, and one function per subcommand.
 
 #include <string>
 #include <vector>

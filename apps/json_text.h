@@ -11,7 +11,7 @@ namespace backsub::cli {
 using Json = nlohmann::ordered_json;  // keeps keys in insertion order
 
 enum class NumberFormat {
-  kSeventeenDigits,  // "%.17g", what SPEC section 5 asks of `derivatives`
+  kSeventeenDigits,  // "%.17g", what docs/cli.md asks of `derivatives`
   kShortest          // the shortest text that reads back to the same double
 };
 

@@ -1,5 +1,5 @@
 // `backsub linearize`: the exact linear model xDot = A x + B u at the scenario's initial state
-// and its modes (SPEC section 6), as a table, as JSON, and as .npz / .mat for NumPy and MATLAB.
+// and its modes (docs/linearization.md), as a table, as JSON, and as .npz / .mat for NumPy and MATLAB.
 
 #include <cstdio>
 #include <iostream>

@@ -1,4 +1,4 @@
-// Entry point: maps failures to SPEC's exit codes (2 bad input or usage, 1 anything else) and
+// Entry point: maps failures to the exit codes of docs/cli.md (2 bad input or usage, 1 anything else) and
 // prints them on one stderr line.
 
 #include <cerrno>

@@ -4,30 +4,14 @@
 Ten hinged panels around a 750 kg hub and ten fuel-slosh particles inside it, no damping (so
 energy and angular momentum are conserved and their drift measures the integration), RK4 with
 dt = 0.01 s for 100 s. Panel and slosh frequencies (hub held fixed) spread over 0.5-3 rad/s.
-The binary embeds the file at build time; rerun this script after changing it:
-    /usr/bin/python3 scenarios/make_default.py > scenarios/default.json
-Floats print in Python's shortest round-trip form, so unit vectors and rotations keep every digit.
+The binary embeds the file at build time; rerun this script after changing it (it writes through
+the library's own scenario writer, so it needs the Python module built in build/python):
+    PYTHONPATH=build/python /usr/bin/python3 scenarios/make_default.py > scenarios/default.json
+The python.default_scenario test checks that default.json is what this script writes.
 """
 import math
 
-
-def vec(v):
-    return "[" + ", ".join(num(x) for x in v) + "]"
-
-
-def mat(m):
-    return "[" + ", ".join(vec(r) for r in m) + "]"
-
-
-def num(x):
-    if isinstance(x, int) or float(x).is_integer() and abs(x) < 1e15:
-        return str(int(x))
-    return repr(float(x))
-
-
-def obj(fields, indent):
-    pad = " " * indent
-    return "{\n" + ",\n".join(f'{pad}"{k}": {v}' for k, v in fields) + "\n" + " " * (indent - 2) + "}"
+import backsub
 
 
 def panel(i):
@@ -49,11 +33,10 @@ def panel(i):
         h2, h3 = [s, -c, 0.0], [0.0, 0.0, 1.0]
     else:
         h2, h3 = [0.0, 0.0, 1.0], [-s, c, 0.0]
-    return [("mass", num(mass)), ("I_Sc_S", mat(inertia)), ("d", num(round(d, 10))),
-            ("k", num(k)), ("c", "0"),
-            ("r_HB_B", vec([round(1.2 * c, 15), round(1.2 * s, 15), 0.4 if i % 2 else -0.4])),
-            ("dcm_HB", mat([h1, h2, h3])),
-            ("theta", num(round(0.02 + 0.01 * i, 10) * (-1) ** i)), ("theta_dot", "0")]
+    return {"mass": mass, "I_Sc_S": inertia, "d": round(d, 10), "k": k, "c": 0,
+            "r_HB_B": [round(1.2 * c, 15), round(1.2 * s, 15), 0.4 if i % 2 else -0.4],
+            "dcm_HB": [h1, h2, h3],
+            "theta": round(0.02 + 0.01 * i, 10) * (-1) ** i, "theta_dot": 0}
 
 
 DIRECTIONS = [(1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 1), (1, -2, 0.5), (-0.3, 0.4, 1),
@@ -68,24 +51,26 @@ def slosh(i):
     n = math.sqrt(sum(x * x for x in p))
     p_hat = [x / n for x in p]
     assert abs(math.sqrt(sum(x * x for x in p_hat)) - 1) < 1e-15
-    return [("mass", num(mass)), ("k", num(round(mass * omega**2, 4))), ("c", "0"),
-            ("r_PB_B", vec([round(0.3 * math.cos(phi), 12), round(0.3 * math.sin(phi), 12),
-                            0.2 if i % 2 else -0.2])),
-            ("p_hat_B", vec(p_hat)),
-            ("rho", num(round(0.01 + 0.004 * i, 10))), ("rho_dot", "0")]
+    return {"mass": mass, "k": round(mass * omega**2, 4), "c": 0,
+            "r_PB_B": [round(0.3 * math.cos(phi), 12), round(0.3 * math.sin(phi), 12), 0.2 if i % 2 else -0.2],
+            "p_hat_B": p_hat,
+            "rho": round(0.01 + 0.004 * i, 10), "rho_dot": 0}
+
+
+def scenario():
+    return {
+        "hub": {"mass": 750, "r_BcB_B": [0.02, -0.01, 0.05],
+                "I_Bc_B": [[900, 12, -8], [12, 800, 15], [-8, 15, 600]],
+                "r_BN_N": [0, 0, 0], "v_BN_N": [0, 0, 0], "sigma_BN": [0, 0, 0],
+                "omega_BN_B": [0.05, -0.04, 0.03]},
+        "hinged_rigid_bodies": [panel(i) for i in range(10)],
+        "linear_spring_mass_dampers": [slosh(i) for i in range(10)],
+        "simulation": {"integrator": "rk4", "dt": 0.01, "duration": 100, "output_every": 10},
+    }
 
 
 def main():
-    hub = [("mass", "750"), ("r_BcB_B", "[0.02, -0.01, 0.05]"),
-           ("I_Bc_B", "[[900, 12, -8], [12, 800, 15], [-8, 15, 600]]"),
-           ("r_BN_N", "[0, 0, 0]"), ("v_BN_N", "[0, 0, 0]"), ("sigma_BN", "[0, 0, 0]"),
-           ("omega_BN_B", "[0.05, -0.04, 0.03]")]
-    parts = ['  "hub": ' + obj(hub, 4),
-             '  "hinged_rigid_bodies": [' + ", ".join(obj(panel(i), 6) for i in range(10)) + "]",
-             '  "linear_spring_mass_dampers": [' + ", ".join(obj(slosh(i), 6) for i in range(10)) + "]",
-             '  "external": {"force_B": [0, 0, 0], "torque_B": [0, 0, 0]}',
-             '  "simulation": {"integrator": "rk4", "dt": 0.01, "duration": 100, "output_every": 10}']
-    print("{\n" + ",\n".join(parts) + "\n}")
+    print(backsub.from_dict(scenario()).to_json(), end="")
 
 
 if __name__ == "__main__":

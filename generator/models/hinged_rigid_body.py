@@ -1,4 +1,4 @@
-"""Hinged rigid body (solar panel): one rotation theta about hinge axis h2 (SPEC section 2)."""
+"""Hinged rigid body (solar panel): one rotation theta about hinge axis h2 (docs/effector-types.md)."""
 from generator.model import ANY, DAMPER, INERTIA, NONNEGATIVE, POSITIVE, ROTATION, Model
 
 

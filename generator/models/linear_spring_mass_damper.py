@@ -1,4 +1,4 @@
-"""Linear spring-mass-damper (lumped fuel-slosh particle) moving along p_hat (SPEC section 2)."""
+"""Linear spring-mass-damper (lumped fuel-slosh particle) moving along p_hat (docs/effector-types.md)."""
 from generator.model import ANY, DAMPER, NONNEGATIVE, POSITIVE, UNIT_VECTOR, Model
 
 

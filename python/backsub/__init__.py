@@ -10,7 +10,7 @@ back-substitution, on NumPy arrays.
     result = sc.simulate(duration=10, dt=0.01)            # GIL released while it runs
     result.to_pandas(); result.plot("run.png")
 
-Parameter names are the scenario file's (SPEC section 4, docs/effector-types.md); every type in
+Parameter names are the scenario file's (docs/scenario-format.md, docs/effector-types.md); every type in
 effector_types() is available to add(). Bad input raises InputError (a ValueError) whose message
 names the field, as the command line's one line does.
 """

@@ -53,20 +53,7 @@ double stepEndTime(long i, long n, double dt, double duration) {
 }
 
 void validate(const IntegratorSettings& s, double duration, int outputEvery) {
-  checkParamRule("simulation.dt", gen::ParamRule::kPositive, s.dt);
-  checkParamRule("simulation.duration", gen::ParamRule::kNonNegative, duration);
-  stepCount(duration, s.dt);
-  if (s.kind == IntegratorSettings::Kind::kRK4 && outputEvery < 1) {
-    throw InputError("simulation.output_every: must be >= 1");
-  }
-  if (s.kind == IntegratorSettings::Kind::kRKF45) {
-    // One of the two tolerances may be 0 (pure relative or pure absolute control).
-    checkParamRule("simulation.rel_tol", gen::ParamRule::kNonNegative, s.relTol);
-    checkParamRule("simulation.abs_tol", gen::ParamRule::kNonNegative, s.absTol);
-    if (s.relTol == 0 && s.absTol == 0) {
-      throw InputError("simulation.rel_tol: rel_tol and abs_tol must not both be 0");
-    }
-  }
+  validateSimulationSettings(SimulationSettings{s, duration, outputEvery});
 }
 
 IntegrationStats integrateRK4(Evaluator& f, const IntegratorSettings& s,
@@ -133,6 +120,13 @@ IntegrationStats integrateRKF45(Evaluator& f, const IntegratorSettings& s,
 }
 
 }  // namespace
+
+void validateSimulationSettings(const SimulationSettings& settings) {
+  visitSimulationFields(settings, [](const FieldSpec& spec, const auto& value) {
+    checkField("simulation", spec, value);
+  });
+  stepCount(settings.duration, settings.integrator.dt);
+}
 
 long stepCount(double duration, double dt) {
   // The comparison is false for NaN and infinity too, so only finite ratios reach the cast.

@@ -4,7 +4,7 @@
 #include <Eigen/LU>
 #include <cmath>
 
-#include <backsub/scenario.h>  // formatRoundTrip
+#include <backsub/number_format.h>
 
 namespace backsub {
 namespace {

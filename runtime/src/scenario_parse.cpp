@@ -131,20 +131,46 @@ void readParams(const Fields& fields, Params& params) {
   });
 }
 
-constexpr const char* kHubStateNames[] = {"r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B"};
+void read(const json& j, const std::string& path, int& out) {
+  const double n = readNumber(j, path);
+  if (n != std::floor(n)) fail(path, "must be an integer >= 1");
+  if (n > INT_MAX) fail(path, "must be at most " + std::to_string(INT_MAX));
+  out = n < INT_MIN ? INT_MIN : static_cast<int>(n);  // the validator reports values below 1
+}
+
+void read(const json& j, const std::string& path, IntegratorSettings::Kind& out) {
+  if (!j.is_string()) fail(path, std::string("must be \"rk4\" or \"rkf45\", not ") + kindOf(j));
+  const std::string& name = j.get_ref<const std::string&>();
+  if (!parseIntegratorName(name, &out)) {
+    fail(path, "unknown integrator \"" + name + "\" (expected \"rk4\" or \"rkf45\")");
+  }
+}
+
+// The declared fields of one object (FieldSpec visitors): required ones must be there, the
+// others keep the values they were initialised with.
+template <class Visit>
+void declareFields(Fields& fields, Visit visit) {
+  visit([&](const FieldSpec& spec, auto&...) { fields.allow(spec.name); });
+}
+
+template <class Visit>
+void readFields(const Fields& fields, Visit visit) {
+  visit([&](const FieldSpec& spec, auto& member, auto&...) {
+    if (const json* j = spec.required ? &fields.require(spec.name) : fields.find(spec.name)) {
+      read(*j, fields.pathOf(spec.name), member);
+    }
+  });
+}
 
 void readHub(const json& j, Scenario* s) {
   using Hub = gen::Hub<double>;
   Fields fields(j, "hub");
+  const auto state = [&](auto&& f) { visitHubStateFields(s->hubState, f); };
   declareParams<Hub>(fields, s->hub);
-  for (const char* name : kHubStateNames) fields.allow(name);
+  declareFields(fields, state);
   fields.rejectUnknown();
   readParams<Hub>(fields, s->hub);
-  Vec3* state[] = {&s->hubState.r_BN_N, &s->hubState.v_BN_N, &s->hubState.sigma_BN,
-                   &s->hubState.omega_BN_B};
-  for (int i = 0; i < 4; ++i) {
-    read(fields.require(kHubStateNames[i]), fields.pathOf(kHubStateNames[i]), *state[i]);
-  }
+  readFields(fields, state);
 }
 
 template <template <typename> class T>
@@ -173,56 +199,6 @@ void readEffectorList(const json& j, std::vector<EffectorState<T>>* list) {
   }
 }
 
-void readExternal(const json& j, Scenario* s) {
-  Fields fields(j, "external");
-  fields.allow("force_B");
-  fields.allow("torque_B");
-  fields.rejectUnknown();
-  if (const json* f = fields.find("force_B")) read(*f, fields.pathOf("force_B"), s->force_B);
-  if (const json* t = fields.find("torque_B")) read(*t, fields.pathOf("torque_B"), s->torque_B);
-}
-
-void readGravity(const json& j, Scenario* s) {
-  Fields fields(j, "gravity");
-  fields.allow("mu");
-  fields.rejectUnknown();
-  s->mu = readNumber(fields.require("mu"), fields.pathOf("mu"));
-}
-
-void readSimulation(const json& j, Scenario* s) {
-  Fields fields(j, "simulation");
-  for (const char* name : {"integrator", "dt", "duration", "output_every", "rel_tol", "abs_tol"}) {
-    fields.allow(name);
-  }
-  fields.rejectUnknown();
-  SimulationSettings& sim = s->simulation;
-  if (const json* integrator = fields.find("integrator")) {
-    const std::string path = fields.pathOf("integrator");
-    if (!integrator->is_string()) {
-      fail(path, std::string("must be \"rk4\" or \"rkf45\", not ") + kindOf(*integrator));
-    }
-    const std::string& name = integrator->get_ref<const std::string&>();
-    if (!parseIntegratorName(name, &sim.integrator.kind)) {
-      fail(path, "unknown integrator \"" + name + "\" (expected \"rk4\" or \"rkf45\")");
-    }
-  }
-  sim.integrator.dt = readNumber(fields.require("dt"), fields.pathOf("dt"));
-  sim.duration = readNumber(fields.require("duration"), fields.pathOf("duration"));
-  if (const json* every = fields.find("output_every")) {
-    const std::string path = fields.pathOf("output_every");
-    const double n = readNumber(*every, path);
-    if (n != std::floor(n)) fail(path, "must be an integer >= 1");
-    if (n > INT_MAX) fail(path, "must be at most " + std::to_string(INT_MAX));
-    sim.outputEvery = n < INT_MIN ? INT_MIN : static_cast<int>(n);
-  }
-  if (const json* tol = fields.find("rel_tol")) {
-    sim.integrator.relTol = readNumber(*tol, fields.pathOf("rel_tol"));
-  }
-  if (const json* tol = fields.find("abs_tol")) {
-    sim.integrator.absTol = readNumber(*tol, fields.pathOf("abs_tol"));
-  }
-}
-
 Scenario readScenario(const json& doc, const std::string& source) {
   if (!doc.is_object()) {
     fail(source, std::string("a scenario must be a JSON object, not ") + kindOf(doc));
@@ -231,16 +207,21 @@ Scenario readScenario(const json& doc, const std::string& source) {
   Fields fields(doc, "");
   fields.allow("hub");
   for (const char* name : effectorListNames()) fields.allow(name);
-  for (const char* name : {"external", "gravity", "simulation"}) fields.allow(name);
+  visitScenarioSections(s, [&](const SectionSpec& section, auto&&) { fields.allow(section.name); });
   fields.rejectUnknown();
   readHub(fields.require("hub"), &s);
   s.forEachList([&](auto& list) {
     using Entry = typename std::decay_t<decltype(list)>::value_type;
     if (const json* j = fields.find(Entry::Type::kListName)) readEffectorList(*j, &list);
   });
-  if (const json* j = fields.find("external")) readExternal(*j, &s);
-  if (const json* j = fields.find("gravity")) readGravity(*j, &s);
-  if (const json* j = fields.find("simulation")) readSimulation(*j, &s);
+  visitScenarioSections(s, [&](const SectionSpec& section, auto&& visit) {
+    if (const json* j = fields.find(section.name)) {
+      Fields sectionFields(*j, section.name);
+      declareFields(sectionFields, visit);
+      sectionFields.rejectUnknown();
+      readFields(sectionFields, visit);
+    }
+  });
   return s;
 }
 

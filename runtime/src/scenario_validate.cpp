@@ -1,4 +1,4 @@
-// The value rules of SPEC section 4, applied to a Scenario however it was made. The parameter
+// The value rules of docs/scenario-format.md, applied to a Scenario however it was made. The parameter
 // rules are checked by param_rules.h, the same code Model::add uses.
 
 #include <memory>
@@ -31,18 +31,6 @@ void checkList(const std::vector<EffectorState<T>>& list) {
   }
 }
 
-void checkSimulation(const SimulationSettings& sim) {
-  const IntegratorSettings& in = sim.integrator;
-  checkParamRule("simulation.dt", ParamRule::kPositive, in.dt);
-  checkParamRule("simulation.duration", ParamRule::kNonNegative, sim.duration);
-  stepCount(sim.duration, in.dt);
-  if (sim.outputEvery < 1) {
-    fail("simulation.output_every", "must be an integer >= 1, is " + std::to_string(sim.outputEvery));
-  }
-  checkParamRule("simulation.rel_tol", ParamRule::kPositive, in.relTol);
-  checkParamRule("simulation.abs_tol", ParamRule::kPositive, in.absTol);
-}
-
 std::string vec(const Vec3& v) {
   return "[" + formatRoundTrip(v(0)) + ", " + formatRoundTrip(v(1)) + ", " + formatRoundTrip(v(2)) +
          "]";
@@ -66,15 +54,14 @@ void checkCenterOfMass(const Scenario& s) {
 
 void validateScenario(const Scenario& s) {
   validateParams<gen::Hub<double>>(s.hub, "hub");
-  checkParamRule("hub.r_BN_N", ParamRule::kAny, s.hubState.r_BN_N);
-  checkParamRule("hub.v_BN_N", ParamRule::kAny, s.hubState.v_BN_N);
-  checkParamRule("hub.sigma_BN", ParamRule::kAny, s.hubState.sigma_BN);
-  checkParamRule("hub.omega_BN_B", ParamRule::kAny, s.hubState.omega_BN_B);
+  visitHubStateFields(s.hubState, [](const FieldSpec& spec, const Vec3& value, Eigen::Index) {
+    checkField("hub", spec, value);
+  });
   s.forEachList([](const auto& list) { checkList(list); });
-  checkParamRule("external.force_B", ParamRule::kAny, s.force_B);
-  checkParamRule("external.torque_B", ParamRule::kAny, s.torque_B);
-  checkParamRule("gravity.mu", ParamRule::kNonNegative, s.mu);
-  checkSimulation(s.simulation);
+  visitScenarioSections(s, [](const SectionSpec& section, auto&& visit) {
+    visit([&](const FieldSpec& spec, const auto& value) { checkField(section.name, spec, value); });
+  });
+  stepCount(s.simulation.duration, s.simulation.integrator.dt);
   checkCenterOfMass(s);
 }
 

@@ -1,7 +1,5 @@
 // Scenario -> file format, laid out for people: one field per line, matrices as rows.
 
-#include <charconv>
-#include <cstdio>
 #include <sstream>
 
 #include <backsub/scenario.h>
@@ -23,6 +21,8 @@ std::string mat(const Mat3& m) {
 std::string value(double v) { return formatRoundTrip(v); }
 std::string value(const Vec3& v) { return vec(v); }
 std::string value(const Mat3& m) { return mat(m); }
+std::string value(int n) { return std::to_string(n); }
+std::string value(IntegratorSettings::Kind kind) { return std::string("\"") + integratorName(kind) + "\""; }
 
 // Writes `"name": value` lines of one object, separated by commas.
 class ObjectWriter {
@@ -66,40 +66,30 @@ void writeList(std::ostringstream& out, const std::vector<EffectorState<T>>& lis
 
 }  // namespace
 
-std::string formatRoundTrip(double v) {
-  char buf[64];
-  const auto result = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, result.ptr);
-}
-
-std::string format17(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 std::string scenarioToJson(const Scenario& s) {
   std::ostringstream out;
   out << "{\n  \"hub\": {";
   {
     ObjectWriter w(out, "    ");
     writeParams<gen::Hub<double>>(w, s.hub);
-    w.field("r_BN_N", vec(s.hubState.r_BN_N));
-    w.field("v_BN_N", vec(s.hubState.v_BN_N));
-    w.field("sigma_BN", vec(s.hubState.sigma_BN));
-    w.field("omega_BN_B", vec(s.hubState.omega_BN_B));
+    visitHubStateFields(s.hubState, [&](const FieldSpec& spec, const Vec3& member, Eigen::Index) {
+      w.field(spec.name, value(member));
+    });
   }
   out << "\n  }";
   s.forEachList([&](const auto& list) { writeList(out, list); });
-  out << ",\n  \"external\": {\"force_B\": " << vec(s.force_B) << ", \"torque_B\": " << vec(s.torque_B)
-      << "}";
-  if (s.mu != 0) out << ",\n  \"gravity\": {\"mu\": " << value(s.mu) << "}";
-  const SimulationSettings& sim = s.simulation;
-  out << ",\n  \"simulation\": {\"integrator\": \"" << integratorName(sim.integrator.kind)
-      << "\", \"dt\": "
-      << value(sim.integrator.dt) << ", \"duration\": " << value(sim.duration)
-      << ", \"output_every\": " << sim.outputEvery << ",\n                 \"rel_tol\": "
-      << value(sim.integrator.relTol) << ", \"abs_tol\": " << value(sim.integrator.absTol) << "}";
+  visitScenarioSections(s, [&](const SectionSpec& section, auto&& visit) {
+    if (section.omitted && section.omitted(s)) return;
+    const std::string opening = std::string("  \"") + section.name + "\": {";
+    out << ",\n" << opening;
+    int count = 0;
+    visit([&](const FieldSpec& spec, const auto& member) {
+      if (count > 0) out << (count % section.inlineFields ? ", " : ",\n" + std::string(opening.size(), ' '));
+      out << '"' << spec.name << "\": " << value(member);
+      ++count;
+    });
+    out << "}";
+  });
   out << "\n}\n";
   return out.str();
 }

@@ -40,17 +40,23 @@ void StateLayout::renumber() {
 }
 
 const std::array<std::pair<const char*, Eigen::Index>, 4>& StateLayout::hubStates() {
-  static const std::array<std::pair<const char*, Eigen::Index>, 4> states{
-      {{"r_BN_N", kPosition}, {"v_BN_N", kVelocity}, {"sigma_BN", kAttitude}, {"omega_BN_B", kRate}}};
+  static const std::array<std::pair<const char*, Eigen::Index>, 4> states = [] {
+    std::array<std::pair<const char*, Eigen::Index>, 4> out;
+    std::size_t i = 0;
+    const HubState any;
+    visitHubStateFields(any, [&](const FieldSpec& spec, const auto&, Eigen::Index offset) {
+      out[i++] = {spec.name, offset};
+    });
+    return out;
+  }();
   return states;
 }
 
 Eigen::VectorXd StateLayout::pack(const HubState& hub) const {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(size());
-  x.segment<3>(kPosition) = hub.r_BN_N;
-  x.segment<3>(kVelocity) = hub.v_BN_N;
-  x.segment<3>(kAttitude) = hub.sigma_BN;
-  x.segment<3>(kRate) = hub.omega_BN_B;
+  visitHubStateFields(hub, [&](const FieldSpec&, const Eigen::Vector3d& value, Eigen::Index offset) {
+    x.segment<3>(offset) = value;
+  });
   return x;
 }
 
@@ -60,10 +66,9 @@ HubState StateLayout::unpackHub(const Eigen::VectorXd& x) const {
                                 " elements, expected " + std::to_string(size()));
   }
   HubState hub;
-  hub.r_BN_N = x.segment<3>(kPosition);
-  hub.v_BN_N = x.segment<3>(kVelocity);
-  hub.sigma_BN = x.segment<3>(kAttitude);
-  hub.omega_BN_B = x.segment<3>(kRate);
+  visitHubStateFields(hub, [&](const FieldSpec&, Eigen::Vector3d& value, Eigen::Index offset) {
+    value = x.segment<3>(offset);
+  });
   return hub;
 }
 

@@ -1,7 +1,7 @@
 # Scenario loader unit tests (in process) and end-to-end tests of the `backsub` command.
 
 add_executable(backsub_scenario_tests test_scenario_loader.cpp test_scenario_generic.cpp
-                                      test_every_type_scenario.cpp
+                                      test_every_type_scenario.cpp test_scenario_docs.cpp
                                       "${PROJECT_SOURCE_DIR}/apps/method_names.cpp")
 target_include_directories(backsub_scenario_tests PRIVATE "${PROJECT_SOURCE_DIR}/apps")
 target_link_libraries(backsub_scenario_tests PRIVATE backsub::backsub nlohmann_json::nlohmann_json
@@ -33,7 +33,7 @@ if(TARGET backsub_cli)
   add_dependencies(backsub_cli_all backsub_cli backsub_cli_tests)
 endif()
 
-# `backsub linearize`: SPEC section 6 JSON, .npz / .mat exports read back by NumPy and scipy.io.
+# `backsub linearize`: docs/linearization.md JSON, .npz / .mat exports read back by NumPy and scipy.io.
 if(TARGET backsub_cli AND BACKSUB_PYTHON)
   add_test(NAME cli.linearize.export
            COMMAND ${CMAKE_COMMAND} -E env BACKSUB_EXE=$<TARGET_FILE:backsub_cli>

@@ -1,4 +1,4 @@
-// Every rejection rule of SPEC section 4 and every usage error, through the real binary: exit
+// Every rejection rule of docs/scenario-format.md and every usage error, through the real binary: exit
 // status 2, exactly one stderr line that starts with the field path, and no file left behind.
 
 #include <gtest/gtest.h>

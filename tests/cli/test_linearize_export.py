@@ -1,4 +1,4 @@
-"""`backsub linearize`: SPEC section 6's JSON shape, and the .npz / .mat exports read back by NumPy
+"""`backsub linearize`: docs/linearization.md's JSON shape, and the .npz / .mat exports read back by NumPy
 and scipy.io (what python-control and MATLAB users load) holding the same A, B and modes."""
 import json
 import os

@@ -1,4 +1,4 @@
-// The scenario loader in process: SPEC's example, defaults, accepted edge cases, exact messages,
+// The scenario loader in process: the example of the outside specification, defaults, accepted edge cases, exact messages,
 // and write/read round trips.
 
 #include <gtest/gtest.h>
@@ -17,7 +17,7 @@ namespace {
 
 using nlohmann::json;
 
-// Verbatim from SPEC section 4.
+// Verbatim from docs/scenario-format.md.
 constexpr const char* kSpecExample = R"({
   "hub": {
     "mass": 750.0, "r_BcB_B": [0, 0, 0], "I_Bc_B": [[900, 0, 0], [0, 800, 0], [0, 0, 600]],
@@ -99,7 +99,7 @@ TEST(Loader, PartialExternalAndSimulationKeepDefaults) {
 }
 
 TEST(Loader, AcceptsBoundaryValues) {
-  // Within SPEC's 1e-9: a nearly unit p_hat and a nearly orthonormal dcm; a flat plate's
+  // Within the documented 1e-9: a nearly unit p_hat and a nearly orthonormal dcm; a flat plate's
   // inertia on the triangle bound; zero springs, dampers and duration; integral output_every.
   json j = test::goodScenario();
   j["linear_spring_mass_dampers"][0]["p_hat_B"] = {0, 0, 1 + 5e-10};

@@ -5,10 +5,11 @@
 #   python.memory   refcounts and memory flat over 10,000 calls
 #   python.stub     the generated .pyi matches the module
 #   python.plot     plots render to a non-trivial image
+#   python.default_scenario  scenarios/default.json is what scenarios/make_default.py writes
 if(NOT TARGET backsub_python OR NOT TARGET backsub_cli)
   return()
 endif()
-foreach(name api errors threads memory stub plot)
+foreach(name api errors threads memory stub plot default_scenario)
   add_test(NAME python.${name}
     COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
             BACKSUB_CLI=$<TARGET_FILE:backsub_cli> BACKSUB_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios

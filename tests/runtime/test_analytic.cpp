@@ -1,5 +1,5 @@
 // Closed-form solutions: torque-free hub, oscillation frequencies on a very heavy hub, and where
-// gravity acts. These use the SPEC's effector types by name.
+// gravity acts. These use the first two effector types (docs/effector-types.md) by name.
 #include <gtest/gtest.h>
 
 #include <backsub/integrators.h>
@@ -135,7 +135,7 @@ TEST(HeavyHub, PanelOscillatesAtSqrtKOverHingeInertia) {
   EXPECT_NEAR(measured / expected, 1.0, 1e-4);
 }
 
-// Gravity is evaluated once at the system center of mass, computed here from SPEC's geometry,
+// Gravity is evaluated once at the system center of mass, computed here from the documented geometry (docs/effector-types.md),
 // and only shifts the hub's translational acceleration.
 TEST(Gravity, ActsUniformlyAtTheSystemCenterOfMass) {
   HubParams hub = axisymmetricHub();
@@ -171,7 +171,7 @@ TEST(Gravity, ActsUniformlyAtTheSystemCenterOfMass) {
   x(sloshAt) = rho;
   x(sloshAt + 1) = -0.05;
 
-  // SPEC: r_ScB = r_HB - d s1 with s1 the first row of dcm_SB = dcm_SH dcm_HB.
+  // docs/effector-types.md: r_ScB = r_HB - d s1 with s1 the first row of dcm_SB = dcm_SH dcm_HB.
   Mat3 dcm_SH;
   dcm_SH << std::cos(theta), 0, -std::sin(theta), 0, 1, 0, std::sin(theta), 0, std::cos(theta);
   const Vec3 s1_B = (dcm_SH * panel.dcm_HB).row(0).transpose();

@@ -22,7 +22,7 @@ using namespace analytic_support;
 // ---------------------------------------------------------------------------------------------
 // The documented geometry, written out independently of the generator.
 
-// hinged panels (SPEC): dcm_SH, rotation by t about h2.
+// hinged panels (docs/effector-types.md): dcm_SH, rotation by t about h2.
 Mat3 rotationAbout2(double t) {
   Mat3 m;
   m << std::cos(t), 0, -std::sin(t), 0, 1, 0, std::sin(t), 0, std::cos(t);

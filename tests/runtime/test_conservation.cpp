@@ -1,5 +1,5 @@
 // Conservation of energy and angular momentum over RK4 runs, and the rates of momentum and energy
-// against the applied loads (SPEC section 3).
+// against the applied loads (docs/conventions.md).
 #include <gtest/gtest.h>
 
 #include <backsub/integrators.h>

@@ -3,6 +3,7 @@
 
 #include <backsub/errors.h>
 #include <backsub/integrators.h>
+#include <backsub/scenario.h>
 
 #include <cmath>
 #include <csignal>
@@ -155,6 +156,46 @@ TEST(Integrate, RejectsInvalidSettingsNamingTheField) {
   s.kind = IntegratorSettings::Kind::kRKF45;
   s.relTol = -1;
   EXPECT_EQ(messageOf(s, 1.0, 1).rfind("simulation.rel_tol: ", 0), 0u);
+}
+
+// The API and the file format apply one set of rules: the same settings get the same message
+// (or none) from integrate() and from the scenario loader (rel_tol = 0 used to pass the one and
+// fail the other).
+TEST(Integrate, RefusesExactlyWhatTheScenarioLoaderRefuses) {
+  Eigen::VectorXd x;
+  const Model sc = coastingHub(&x);
+  struct Case {
+    const char* simulation;  // the file's "simulation" section
+    SimulationSettings settings;
+  };
+  using Kind = IntegratorSettings::Kind;
+  const std::vector<Case> cases = {
+      {R"({"integrator": "rkf45", "dt": 0.1, "duration": 1, "rel_tol": 0})", {{Kind::kRKF45, 0.1, 0, 1e-12}, 1, 1}},
+      {R"({"integrator": "rkf45", "dt": 0.1, "duration": 1, "abs_tol": 0})", {{Kind::kRKF45, 0.1, 1e-10, 0}, 1, 1}},
+      {R"({"integrator": "rkf45", "dt": 0.1, "duration": 1, "output_every": 0})", {{Kind::kRKF45, 0.1, 1e-10, 1e-12}, 1, 0}},
+      {R"({"dt": 0.1, "duration": 1, "rel_tol": -1})", {{Kind::kRK4, 0.1, -1, 1e-12}, 1, 1}},
+      {R"({"dt": -0.1, "duration": 1})", {{Kind::kRK4, -0.1, 1e-10, 1e-12}, 1, 1}},
+      {R"({"dt": 0.1, "duration": 1})", {{Kind::kRK4, 0.1, 1e-10, 1e-12}, 1, 1}},
+  };
+  const std::string hub =
+      R"("hub": {"mass": 100, "r_BcB_B": [0, 0, 0], "I_Bc_B": [[10, 0, 0], [0, 20, 0], [0, 0, 25]],)"
+      R"( "r_BN_N": [1, 2, 3], "v_BN_N": [0, 0, 0], "sigma_BN": [0, 0, 0], "omega_BN_B": [0, 0, 0]})";
+  for (const Case& c : cases) {
+    std::string fromFile = "no error", fromApi = "no error";
+    try {
+      parseScenario("{" + hub + R"(, "simulation": )" + c.simulation + "}");
+    } catch (const InputError& e) {
+      fromFile = e.what();
+    }
+    try {
+      Eigen::VectorXd y = x;
+      integrate(sc, Method::kBackSubstitution, c.settings.integrator, c.settings.duration,
+                c.settings.outputEvery, &y, nullptr);
+    } catch (const InputError& e) {
+      fromApi = e.what();
+    }
+    EXPECT_EQ(fromApi, fromFile) << c.simulation;
+  }
 }
 
 // duration / dt beyond any representable step count used to be cast to long (undefined; in

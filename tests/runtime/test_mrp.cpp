@@ -1,4 +1,4 @@
-// MRP conventions (SPEC section 1) against axis-angle, the shadow-set switch, and integration
+// MRP conventions (docs/conventions.md) against axis-angle, the shadow-set switch, and integration
 // across it.
 #include <gtest/gtest.h>
 

@@ -139,7 +139,7 @@ inline HubParams randomHubParams(Rng& rng) {
   return hub;
 }
 
-// The default scenario's hub (SPEC section 4) with its center of mass a little off B.
+// The default scenario's hub (docs/scenario-format.md) with its center of mass a little off B.
 inline HubParams plausibleHubParams() {
   HubParams hub;
   hub.mass = 750.0;
@@ -186,7 +186,7 @@ inline Model randomSpacecraft(Rng& rng, const Counts& counts, const BuildOptions
   return sc;
 }
 
-// Hub ~750 kg (SPEC's default) with effectors drawn from plausibleRanges(); for benchmarks and
+// Hub ~750 kg (the default scenario's) with effectors drawn from plausibleRanges(); for benchmarks and
 // long simulations.
 inline Model plausibleSpacecraft(const Counts& counts, std::uint64_t seed = 1,
                                       bool damping = true, bool actuators = true) {

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include <backsub/evaluator.h>
+#include <backsub/fields.h>
 
 namespace backsub {
 
@@ -21,6 +22,41 @@ struct IntegratorSettings {
 const char* integratorName(IntegratorSettings::Kind kind);
 // False when no integrator is called `name`.
 bool parseIntegratorName(std::string_view name, IntegratorSettings::Kind* kind);
+
+// A run's settings: the scenario file's "simulation" section. The defaults are those of a file
+// that omits the optional fields.
+struct SimulationSettings {
+  IntegratorSettings integrator{IntegratorSettings::Kind::kRK4, 0.01, 1e-10, 1e-12};
+  double duration = 10.0;
+  int outputEvery = 1;
+};
+
+// Calls f(FieldSpec, member) for every field of the "simulation" section, in file order.
+template <class Simulation, class F>  // SimulationSettings, const or not
+void visitSimulationFields(Simulation& s, F&& f) {
+  using gen::ParamRule;
+  f(FieldSpec{"integrator", FieldShape::kName, ParamRule::kAny, "", false,
+              "rk4: fixed step dt; rkf45: adaptive Runge-Kutta-Fehlberg 4(5)"},
+    s.integrator.kind);
+  f(FieldSpec{"dt", FieldShape::kNumber, ParamRule::kPositive, "s", true,
+              "rk4: the step; rkf45: the output interval (the step size is chosen by the error control)"},
+    s.integrator.dt);
+  f(FieldSpec{"duration", FieldShape::kNumber, ParamRule::kNonNegative, "s", true, "simulated time from t = 0; 0 gives the initial state only"},
+    s.duration);
+  f(FieldSpec{"output_every", FieldShape::kCount, ParamRule::kAny, "", false,
+              "rk4: record every n-th step (the last step is always recorded); not used by rkf45"},
+    s.outputEvery);
+  f(FieldSpec{"rel_tol", FieldShape::kNumber, ParamRule::kPositive, "", false,
+              "rkf45: relative error tolerance per state entry"},
+    s.integrator.relTol);
+  f(FieldSpec{"abs_tol", FieldShape::kNumber, ParamRule::kPositive, "", false,
+              "rkf45: absolute error tolerance per state entry, in that entry's units"},
+    s.integrator.absTol);
+}
+
+// The rules of the simulation fields, and the step count's bound (stepCount). Throws InputError
+// naming the field ("simulation.dt: must be > 0, is 0"). integrate() applies the same check.
+void validateSimulationSettings(const SimulationSettings& settings);
 
 // Called at t = 0 and at every output time with the state there. Return false to stop early.
 using OutputCallback = std::function<bool(double t, const Eigen::VectorXd& x)>;

@@ -7,7 +7,7 @@
 // tangents. The attitude coordinates are the MRP set the state holds, so A is the linearisation
 // about that MRP set (no shadow-set switch happens in a derivative evaluation).
 //
-// Inputs u, in this order (SPEC section 6): force_B[0..2] and torque_B[0..2] (the external loads,
+// Inputs u, in this order (docs/linearization.md): force_B[0..2] and torque_B[0..2] (the external loads,
 // B components), then every actuator parameter (gen::ParamRole::kActuator) of every effector in
 // state order, named "<kListName>[i].<name>" (a vector parameter adds "[k]" per component).
 

@@ -1,5 +1,5 @@
 #pragma once
-// The checks of the generated parameter rules (gen::ParamRule, SPEC section 4). This is the one
+// The checks of the generated parameter rules (gen::ParamRule, docs/scenario-format.md). This is the one
 // implementation: Model's constructor and add() and the scenario loader (validateScenario)
 // all use it, so a bad value gets the same message whether it comes from a file or from code.
 
@@ -11,7 +11,7 @@
 
 namespace backsub {
 
-// SPEC section 4: unit vectors and rotations within 1e-9. Inertia symmetry and the triangle
+// docs/scenario-format.md: unit vectors and rotations within 1e-9. Inertia symmetry and the triangle
 // inequality use the same tolerance, relative to the inertia's scale, so that inertias computed
 // in floating point pass and a flat plate (I3 = I1 + I2 exactly) is accepted.
 inline constexpr double kParamRuleTolerance = 1e-9;

@@ -1,5 +1,5 @@
 #pragma once
-// Scenario files (SPEC section 4): a hub, lists of generated effectors, loads, gravity and
+// Scenario files (docs/scenario-format.md): a hub, lists of generated effectors, loads, gravity and
 // simulation settings. Everything here is generic over gen::EffectorTypes, so a newly generated
 // effector type is read, validated, written and built without touching this code.
 
@@ -15,6 +15,7 @@
 #include <backsub/errors.h>
 #include <backsub/integrators.h>
 #include <backsub/model.h>
+#include <backsub/number_format.h>
 
 namespace backsub {
 
@@ -39,13 +40,6 @@ struct EffectorListsFor<gen::EffectorTypeList<Ts...>> {
 
 // One std::vector<EffectorState<T>> per generated type, in gen::EffectorTypes order.
 using EffectorLists = typename detail::EffectorListsFor<gen::EffectorTypes>::type;
-
-struct SimulationSettings {
-  // kind ("rk4" / "rkf45"), dt, relTol, absTol. Defaults apply to fields a file omits.
-  IntegratorSettings integrator{IntegratorSettings::Kind::kRK4, 0.01, 1e-10, 1e-12};
-  double duration = 10.0;
-  int outputEvery = 1;
-};
 
 struct Scenario {
   HubParams hub;
@@ -75,6 +69,39 @@ struct Scenario {
   }
 };
 
+// The scenario's own sections, in file order, after "hub" and the effector lists. A section is
+// optional in a file; `inlineFields` is how many fields the writer puts on one line, and the
+// writer leaves the section out when `omitted` says so.
+struct SectionSpec {
+  const char* name;
+  int inlineFields;
+  bool (*omitted)(const Scenario&);
+  const char* doc;
+};
+
+// Calls f(SectionSpec, visit) for "external", "gravity" and "simulation", where visit(g) calls
+// g(FieldSpec, member) for every field of the section (as visitSimulationFields).
+template <class Sc, class F>  // Scenario, const or not
+void visitScenarioSections(Sc& s, F&& f) {
+  using gen::ParamRule;
+  f(SectionSpec{"external", 2, nullptr, "constant force and torque on the hub (omitted: none)"}, [&](auto&& g) {
+    g(FieldSpec{"force_B", FieldShape::kVector3, ParamRule::kAny, "N", false,
+                "constant force acting through B, B components (it turns with the hub)"},
+      s.force_B);
+    g(FieldSpec{"torque_B", FieldShape::kVector3, ParamRule::kAny, "N m", false,
+                "constant torque about B, B components"},
+      s.torque_B);
+  });
+  f(SectionSpec{"gravity", 1, [](const Scenario& sc) { return sc.mu == 0; }, "point-mass gravity at N's origin (omitted: off; written only when on)"},
+    [&](auto&& g) {
+      g(FieldSpec{"mu", FieldShape::kNumber, ParamRule::kNonNegative, "m^3/s^2", true,
+                  "gravitational parameter of a point mass at N, applied uniformly at the system center of mass; 0 is no gravity (Earth: 3.986004415e14)"},
+        s.mu);
+    });
+  f(SectionSpec{"simulation", 4, nullptr, "integrator settings (omitted: every default)"},
+    [&](auto&& g) { visitSimulationFields(s.simulation, g); });
+}
+
 // Limits that keep a hostile or mistaken input cheap to refuse. The format itself nests 5 deep
 // (document, list, effector, matrix, row). Reading stops as soon as the text exceeds maxBytes
 // (so /dev/zero or /dev/urandom are refused at once, by their NUL bytes, or after maxBytes);
@@ -94,17 +121,13 @@ std::string readScenarioText(std::istream& in, const std::string& source,
 Scenario parseScenario(std::string_view text, const std::string& source = "<string>");
 // Reads and parses a file; a missing or unreadable file is an InputError too.
 Scenario loadScenario(const std::string& path, std::size_t maxBytes = kDefaultMaxScenarioBytes);
-// The value rules of SPEC section 4 (positive masses, inertia, unit vectors, rotations,
+// The value rules of docs/scenario-format.md (positive masses, inertia, unit vectors, rotations,
 // simulation settings). parseScenario calls it; call it for scenarios built in code.
 void validateScenario(const Scenario& scenario);
 
 // The scenario in the file format. Numbers are written in the shortest form that reads back
 // to the same double, so a run continued from a written state reproduces exactly.
 std::string scenarioToJson(const Scenario& scenario);
-// Shortest round-trip decimal form of a finite double ("0.1", "750", "1e-05").
-std::string formatRoundTrip(double value);
-// printf "%.17g": the fixed 17 significant digits SPEC section 5 asks of `derivatives`.
-std::string format17(double value);
 
 // The model of the scenario's hub, effectors (list order), external loads and gravity.
 Model buildModel(const Scenario& scenario);

@@ -15,6 +15,7 @@
 #include <type_traits>
 #include <vector>
 
+#include <backsub/fields.h>
 #include <backsub/generated/registry.h>
 
 namespace backsub {
@@ -173,5 +174,24 @@ class StateLayout {
   std::array<Block, kNumBlocks> blocks_;
   Eigen::Index numCoordinates_ = 0;
 };
+
+// Calls f(FieldSpec, member, state offset) for the hub's four states, in state order: the names
+// of the state entries, of the scenario's "hub" fields and of the CSV columns.
+template <class Hub, class F>  // HubState, const or not
+void visitHubStateFields(Hub& h, F&& f) {
+  using gen::ParamRule;
+  f(FieldSpec{"r_BN_N", FieldShape::kVector3, ParamRule::kAny, "m", true,
+              "initial position of B relative to N, N components"},
+    h.r_BN_N, StateLayout::kPosition);
+  f(FieldSpec{"v_BN_N", FieldShape::kVector3, ParamRule::kAny, "m/s", true,
+              "initial inertial velocity of B, N components"},
+    h.v_BN_N, StateLayout::kVelocity);
+  f(FieldSpec{"sigma_BN", FieldShape::kVector3, ParamRule::kAny, "", true,
+              "initial attitude of B relative to N, MRPs (any set; one with norm above 1 is switched to its shadow after the first step)"},
+    h.sigma_BN, StateLayout::kAttitude);
+  f(FieldSpec{"omega_BN_B", FieldShape::kVector3, ParamRule::kAny, "rad/s", true,
+              "initial angular velocity of B relative to N, B components"},
+    h.omega_BN_B, StateLayout::kRate);
+}
 
 }  // namespace backsub

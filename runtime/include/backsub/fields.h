@@ -1,0 +1,52 @@
+#pragma once
+// The declaration of a scenario field that is not an effector parameter (hub state, external
+// loads, gravity, simulation settings): name, shape, rule, units, whether a file may omit it, and
+// the line of documentation. One table per section (visitSimulationFields in integrators.h,
+// visitHubStateFields and the others in scenario.h) drives the reader, the validator, the writer
+// and docs/scenario-format.md, the way the generated visitParams does for effector parameters.
+// A field a file may omit takes the value its C++ member is initialised with.
+
+#include <string>
+
+#include <backsub/generated/common.h>
+#include <backsub/param_rules.h>
+
+namespace backsub {
+
+enum class FieldShape { kNumber, kVector3, kMatrix3, kCount, kName };
+
+struct FieldSpec {
+  const char* name;
+  FieldShape shape;
+  gen::ParamRule rule;  // numbers, vectors and matrices; a kCount is an integer >= 1
+  const char* units;    // "" for dimensionless
+  bool required;
+  const char* doc;
+};
+
+// Empty when `value` obeys the field's rule, else the reason (as ruleViolation).
+inline std::string fieldViolation(const FieldSpec& spec, double value) {
+  return ruleViolation(spec.rule, value);
+}
+inline std::string fieldViolation(const FieldSpec& spec, const Eigen::Vector3d& value) {
+  return ruleViolation(spec.rule, value);
+}
+inline std::string fieldViolation(const FieldSpec& spec, const Eigen::Matrix3d& value) {
+  return ruleViolation(spec.rule, value);
+}
+inline std::string fieldViolation(const FieldSpec&, int count) {
+  return count >= 1 ? std::string() : "must be an integer >= 1, is " + std::to_string(count);
+}
+template <class Enum>
+std::string fieldViolation(const FieldSpec&, Enum) {
+  return {};  // a name is checked when read: an enum holds only valid ones
+}
+
+// Throws InputError("<section>.<name>: <reason>").
+template <class Value>
+void checkField(const char* section, const FieldSpec& spec, const Value& value) {
+  const std::string why = fieldViolation(spec, value);
+  if (!why.empty()) throw InputError(std::string(section) + "." + spec.name + ": " + why);
+}
+
+}  // namespace backsub
