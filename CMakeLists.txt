@@ -18,6 +18,8 @@ option(BACKSUB_BUILD_PYTHON "Build the backsub Python package (pybind11)" ${PROJ
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(xsimd 8 REQUIRED)  # the batch rollout's SIMD kernels (private to the library)
+find_package(Threads REQUIRED)
 
 include(BacksubWarnings)
 include(BacksubSanitize)

@@ -9,3 +9,24 @@ target_compile_features(backsub PUBLIC cxx_std_17)
 set_target_properties(backsub PROPERTIES POSITION_INDEPENDENT_CODE ON)
 backsub_strict_warnings(backsub)
 set_target_properties(backsub PROPERTIES EXPORT_NAME backsub)
+
+# The batch rollout's SIMD kernels: one file per instruction set, the only files compiled with
+# that set's flags; the library picks one at run time (simd.h, docs/simd-dispatch.md). Each file
+# renames xsimd's namespace, so that no inline function of xsimd compiled for AVX2 can be the copy
+# the linker keeps for another file; Eigen's alignment stays that of the generic files (16
+# bytes), so that every type both kinds of file see has one layout. No FMA contraction: every
+# target computes the same bits.
+function(backsub_batch_kernel arch flags)
+  add_library(backsub_batch_${arch} OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/src/batch/kernel_${arch}.cpp)
+  target_compile_options(backsub_batch_${arch} PRIVATE ${flags} -ffp-contract=off)
+  target_compile_definitions(backsub_batch_${arch} PRIVATE
+    xsimd=backsub_xsimd_${arch} EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+  target_link_libraries(backsub_batch_${arch} PRIVATE backsub::generated Eigen3::Eigen xsimd)
+  target_include_directories(backsub_batch_${arch} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  set_target_properties(backsub_batch_${arch} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  backsub_strict_warnings(backsub_batch_${arch})
+  target_sources(backsub PRIVATE $<TARGET_OBJECTS:backsub_batch_${arch}>)
+endfunction()
+backsub_batch_kernel(sse2 -msse2)
+backsub_batch_kernel(avx2 -mavx2)
+target_link_libraries(backsub PRIVATE Threads::Threads)

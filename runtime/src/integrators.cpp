@@ -1,6 +1,7 @@
 #include <backsub/integrators.h>
 #include <backsub/param_rules.h>
 
+#include <backsub/detail/rk4.h>
 #include <backsub/errors.h>
 #include <backsub/mrp.h>
 #include <backsub/scenario.h>
@@ -48,10 +49,6 @@ bool stopNow(const volatile std::sig_atomic_t* stopRequested) {
   return stopRequested && *stopRequested != 0;
 }
 
-double stepEndTime(long i, long n, double dt, double duration) {
-  return i == n ? duration : static_cast<double>(i) * dt;
-}
-
 void validate(const IntegratorSettings& s, double duration, int outputEvery) {
   checkParamRule("simulation.dt", gen::ParamRule::kPositive, s.dt);
   checkParamRule("simulation.duration", gen::ParamRule::kNonNegative, duration);
@@ -81,11 +78,11 @@ IntegrationStats integrateRK4(Evaluator& f, const IntegratorSettings& s,
       stats.stopped = true;
       break;
     }
-    const double h = i == n ? duration - static_cast<double>(n - 1) * s.dt : s.dt;
+    const double h = detail::rk4StepSize(i, n, s.dt, duration);
     rk4Step(f, h, x, &ws);
     ++stats.steps;
     stats.derivativeCalls += 4;
-    const double t = stepEndTime(i, n, s.dt, duration);
+    const double t = detail::rk4StepEndTime(i, n, s.dt, duration);
     requireFinite(*x, t);
     if ((i % outputEvery == 0 || i == n) && output && !output(t, *x)) break;
   }
@@ -101,7 +98,7 @@ IntegrationStats integrateRKF45(Evaluator& f, const IntegratorSettings& s,
   double t = 0;
   double h = s.dt;  // the controller shrinks it on the first rejections if needed
   for (long k = 1; k <= nOutputs; ++k) {
-    const double tOut = stepEndTime(k, nOutputs, s.dt, duration);
+    const double tOut = detail::rk4StepEndTime(k, nOutputs, s.dt, duration);
     while (t < tOut) {
       if (stopNow(stopRequested)) {
         stats.stopped = true;
@@ -153,14 +150,8 @@ void switchMrpShadowSet(Eigen::VectorXd* x) {
 
 void rk4Step(Evaluator& f, double h, Eigen::VectorXd* x, RK4Workspace* ws) {
   resizeAll(x->size(), {&ws->k1, &ws->k2, &ws->k3, &ws->k4, &ws->tmp});
-  f.derivatives(*x, &ws->k1);
-  ws->tmp = *x + (0.5 * h) * ws->k1;
-  f.derivatives(ws->tmp, &ws->k2);
-  ws->tmp = *x + (0.5 * h) * ws->k2;
-  f.derivatives(ws->tmp, &ws->k3);
-  ws->tmp = *x + h * ws->k3;
-  f.derivatives(ws->tmp, &ws->k4);
-  *x += (h / 6.0) * (ws->k1 + 2.0 * ws->k2 + 2.0 * ws->k3 + ws->k4);
+  detail::rk4Stages([&](const Eigen::VectorXd& in, Eigen::VectorXd* out) { f.derivatives(in, out); },
+                    h, x, &ws->k1, &ws->k2, &ws->k3, &ws->k4, &ws->tmp);
   switchMrpShadowSet(x);
 }
 

@@ -22,6 +22,7 @@ backsub_runtime_test(runtime_tests
   test_integrators.cpp
   test_mrp.cpp
   test_scalar_types.cpp
+  test_batch.cpp
   # Failure messages name methods as the command line does.
   ${PROJECT_SOURCE_DIR}/apps/method_names.cpp)
 target_include_directories(runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)

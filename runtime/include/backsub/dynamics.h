@@ -21,6 +21,14 @@
 namespace backsub {
 
 namespace detail {
+// The derivative path's few decisions on data, specialised by scalars whose lanes are separate
+// instances (the batch rollout's SIMD batches).
+template <typename Scalar>
+struct Lanes {
+  static bool any(bool b) { return b; }  // the condition holds in some lane
+  static bool notPositive(const Scalar& r) { return !(r > Scalar(0)); }  // NaN included
+};
+
 template <typename Scalar, typename List>
 struct TermsTuple;
 template <typename Scalar, template <typename> class... Ts>

@@ -145,12 +145,12 @@ template <typename Scalar>
 Eigen::Matrix<Scalar, 3, 1> gravity_N(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
                                       const Eigen::Matrix<Scalar, 3, 3>& dcm_BN) {
   const Scalar& mu = model.gravityMu();
-  if (mu == Scalar(0)) return Eigen::Matrix<Scalar, 3, 1>::Zero();
+  if (!detail::Lanes<Scalar>::any(mu != Scalar(0))) return Eigen::Matrix<Scalar, 3, 1>::Zero();
   const gen::FirstMoment<Scalar> m = firstMoment(model, x);
   const Eigen::Matrix<Scalar, 3, 1> r_CN_N = x.template segment<3>(StateLayout::kPosition) +
                                              dcm_BN.transpose() * (m.firstMoment_B / m.mass);
   const Scalar r = r_CN_N.norm();
-  if (!(r > Scalar(0))) {
+  if (detail::Lanes<Scalar>::notPositive(r)) {
     throw std::domain_error("gravity: the system center of mass is at the central body");
   }
   return (-mu / (r * r * r)) * r_CN_N;
@@ -165,7 +165,7 @@ void toInertialHubAcceleration(const ModelTpl<Scalar>& model, const VectorX<Scal
       dcm_BN.transpose() * acc->template segment<3>(StateLayout::kLinearAcceleration);
   // Every body sees the same g, so M x = f + M[:, 0:3] g_B: only rDDot shifts, and the
   // coordinates' accelerations (computed from the gravity-free rDDot) stay as they are.
-  if (model.gravityMu() != Scalar(0)) rDDot_BN_N += gravity_N(model, x, dcm_BN);
+  if (Lanes<Scalar>::any(model.gravityMu() != Scalar(0))) rDDot_BN_N += gravity_N(model, x, dcm_BN);
   acc->template segment<3>(StateLayout::kLinearAcceleration) = rDDot_BN_N;
 }
 }  // namespace detail

@@ -1,0 +1,91 @@
+#pragma once
+// Batch rollouts (docs/batch.md): many instances of one spacecraft structure (the same effector
+// types and counts, gravity on or off) with their own parameters and initial states, integrated
+// with fixed-step RK4 together. SIMD lanes are instances (2 with SSE2, 4 with AVX2, chosen at
+// run time: simd.h) and threads take groups of lanes, each with its own workspace.
+
+#include <Eigen/Core>
+#include <array>
+#include <csignal>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <backsub/diagnostics.h>
+#include <backsub/model.h>
+#include <backsub/simd.h>
+
+namespace backsub {
+
+class BatchModel {
+ public:
+  // Adds an instance: a validated model and its initial state. The first instance fixes the
+  // structure; a later one of another structure is refused with InputError naming
+  // "instances[i]", a state of the wrong size with std::invalid_argument. Returns its index.
+  std::size_t add(const Model& instance, const Eigen::VectorXd& x0);
+
+  std::size_t size() const { return instances_.size(); }
+  // The shared state layout (of the first instance). Throws std::logic_error when empty.
+  const StateLayout& layout() const;
+  const Model& instance(std::size_t i) const { return instances_.at(i); }
+
+  // Structure of arrays: one row per scalar value, one column per instance. params(block) holds
+  // that layout block's parameters effector by effector, each in its type's visitParams order
+  // (matrices column-major); initialStates() one row per state entry; loads() the rows of
+  // force_B (3), torque_B (3) and gravity mu (1).
+  using Rows = std::vector<std::vector<double>>;
+  const Rows& params(int block) const { return params_[static_cast<std::size_t>(block)]; }
+  const Rows& initialStates() const { return states_; }
+  const Rows& loads() const { return loads_; }
+
+ private:
+  std::vector<Model> instances_;  // for the diagnostics, computed per instance in double
+  std::array<Rows, StateLayout::kNumBlocks> params_;
+  Rows states_;
+  Rows loads_;
+};
+
+struct BatchSettings {
+  double dt = 0.001;       // RK4 step (the last one shortened to end at `duration`, as integrate())
+  double duration = 0;
+  int outputEvery = 1;     // outputs at t = 0, every outputEvery-th step and at the end
+  unsigned threads = 0;    // 0: every core (std::thread::hardware_concurrency())
+  std::optional<SimdTarget> simd;  // empty: selectSimdTarget() (BACKSUB_SIMD or the widest)
+  const volatile std::sig_atomic_t* stopRequested = nullptr;  // read before every step
+};
+
+// Array sizes of a rollout; throws InputError naming simulation.dt, simulation.duration or
+// simulation.output_every for invalid settings (the rules of integrate()).
+struct BatchShape {
+  std::size_t instances = 0, outputs = 0, states = 0;
+  static constexpr std::size_t kDiagnostics = kNumDiagnosticColumns;
+};
+BatchShape batchShape(const BatchModel& model, const BatchSettings& settings);
+// The output times, outputs entries: the times integrate() calls its output at.
+std::vector<double> batchOutputTimes(const BatchSettings& settings);
+
+// Caller-provided arrays, C order. A null `states` or `diagnostics` is not written.
+struct BatchOutputs {
+  double* states = nullptr;       // [instance][output][state]; NaN once the instance failed
+  double* diagnostics = nullptr;  // [instance][output][diagnosticColumnNames()]; NaN likewise
+  double* finalStates = nullptr;  // [instance][state]: at the end, or the last finite state
+  std::int64_t* failedStep = nullptr;  // [instance]: 0, or the step whose state was non-finite
+};
+
+struct BatchStats {
+  long steps = 0;             // RK4 steps per instance
+  std::size_t failed = 0;     // instances that became non-finite (frozen at their last state)
+  SimdTarget simd = SimdTarget::kSse2;
+  unsigned threads = 0;
+  bool stopped = false;       // *stopRequested became nonzero; the outputs are incomplete
+};
+
+// Integrates every instance from t = 0 to settings.duration. An instance whose state becomes
+// non-finite is flagged in failedStep and frozen; the others go on. Heap allocation happens only
+// before each group of lanes starts stepping. Throws InputError for invalid settings,
+// std::invalid_argument for an empty model or a missing finalStates / failedStep array.
+BatchStats batchRollout(const BatchModel& model, const BatchSettings& settings,
+                        const BatchOutputs& outputs);
+
+}  // namespace backsub

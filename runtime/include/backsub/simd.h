@@ -1,0 +1,31 @@
+#pragma once
+// Run-time choice of the SIMD instruction set for code compiled once per target (the batch
+// rollout's kernels; docs/simd-dispatch.md). The default build has no -march: only the kernel
+// files of a target are compiled with its flags, and this picks one on the running CPU.
+
+#include <string_view>
+
+namespace backsub {
+
+enum class SimdTarget {
+  kSse2,  // x86-64 baseline: 2 doubles per register
+  kAvx2,  // AVX2: 4 doubles per register
+};
+
+// "sse2", "avx2": the names BACKSUB_SIMD and --simd take.
+const char* simdTargetName(SimdTarget target);
+// False when no target is called `name`.
+bool parseSimdTargetName(std::string_view name, SimdTarget* target);
+// Doubles per register (the batch rollout's lanes).
+int simdLanes(SimdTarget target);
+// Whether this CPU and operating system run the target's instructions.
+bool cpuSupports(SimdTarget target);
+
+// The widest target this CPU supports, unless the environment variable BACKSUB_SIMD names one
+// (to force a narrower one, or to compare targets). Throws InputError naming BACKSUB_SIMD when
+// it names no target or one this CPU cannot run.
+SimdTarget selectSimdTarget();
+// The same with an explicit request (what BACKSUB_SIMD would say); checked the same way.
+SimdTarget selectSimdTarget(SimdTarget requested, const char* source);
+
+}  // namespace backsub

@@ -1,0 +1,211 @@
+// The generic half of the batch rollout: instances into structure-of-arrays rows, settings, the
+// worker threads and the outputs (diagnostics in double, per instance). The lanes are in
+// batch/kernel_<arch>.cpp.
+#include <backsub/batch.h>
+
+#include <backsub/detail/rk4.h>
+#include <backsub/errors.h>
+#include <backsub/integrators.h>
+#include <backsub/param_rules.h>
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <type_traits>
+
+#include "batch/kernel.h"
+
+namespace backsub {
+
+namespace {
+
+// Appends every parameter value of `p` (visitParams order, matrices column-major) as one more
+// column of rows[next], rows[next + 1], ...
+template <class Effector>
+void appendColumn(const typename Effector::Params& p, BatchModel::Rows* rows, std::size_t* next) {
+  Effector::visitParams(p, [&](const char*, gen::ParamRule, const auto& v) {
+    const auto push = [&](double value) {
+      if (*next == rows->size()) rows->emplace_back();
+      (*rows)[(*next)++].push_back(value);
+    };
+    if constexpr (std::is_arithmetic_v<std::decay_t<decltype(v)>>) {
+      push(v);
+    } else {
+      for (Eigen::Index i = 0; i < v.size(); ++i) push(v.data()[i]);
+    }
+  });
+}
+
+void appendColumn(const Eigen::VectorXd& values, BatchModel::Rows* rows) {
+  rows->resize(static_cast<std::size_t>(values.size()));
+  for (Eigen::Index i = 0; i < values.size(); ++i) (*rows)[static_cast<std::size_t>(i)].push_back(values(i));
+}
+
+// The part of a model a batch shares: effector counts per type and whether gravity is on.
+void checkSameStructure(const Model& first, const Model& other, std::size_t index) {
+  const std::string where = "instances[" + std::to_string(index) + "]";
+  const auto& a = first.layout().blocks();
+  const auto& b = other.layout().blocks();
+  for (std::size_t k = 1; k < a.size(); ++k) {
+    if (a[k].count != b[k].count) {
+      throw InputError(where + ": has " + std::to_string(b[k].count) + " " + b[k].listName +
+                       ", the first instance " + std::to_string(a[k].count) +
+                       " (a batch shares one structure)");
+    }
+  }
+  if ((first.gravityMu() != 0) != (other.gravityMu() != 0)) {
+    throw InputError(where + ".gravity.mu: gravity must be on in every instance or in none");
+  }
+}
+
+class ArraySink : public detail::BatchSink {
+ public:
+  ArraySink(const BatchModel& model, const BatchShape& shape, const BatchOutputs& out, unsigned workers)
+      : model_(model), shape_(shape), out_(out),
+        scratch_(workers, Eigen::VectorXd(static_cast<Eigen::Index>(shape.states))) {}
+
+  void output(unsigned worker, std::size_t instance, std::size_t k, const double* x,
+              std::size_t stride, bool alive) override {
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    Eigen::VectorXd& s = scratch_[worker];
+    for (Eigen::Index i = 0; i < s.size(); ++i) s(i) = alive ? x[static_cast<std::size_t>(i) * stride] : kNaN;
+    const std::size_t row = instance * shape_.outputs + k;
+    if (out_.states) std::copy(s.data(), s.data() + s.size(), out_.states + row * shape_.states);
+    if (out_.diagnostics) {
+      double* d = out_.diagnostics + row * BatchShape::kDiagnostics;
+      if (alive) {
+        const auto columns = diagnosticColumns(diagnostics(model_.instance(instance), s));
+        std::copy(columns.begin(), columns.end(), d);
+      } else {
+        std::fill(d, d + BatchShape::kDiagnostics, kNaN);
+      }
+    }
+  }
+
+  void finish(std::size_t instance, const double* x, std::size_t stride, std::int64_t failedStep) override {
+    double* f = out_.finalStates + instance * shape_.states;
+    for (std::size_t i = 0; i < shape_.states; ++i) f[i] = x[i * stride];
+    out_.failedStep[instance] = failedStep;
+  }
+
+ private:
+  const BatchModel& model_;
+  BatchShape shape_;
+  BatchOutputs out_;
+  std::vector<Eigen::VectorXd> scratch_;  // per worker, sized before the threads start
+};
+
+}  // namespace
+
+std::size_t BatchModel::add(const Model& instance, const Eigen::VectorXd& x0) {
+  checkStateSize(instance, x0.size());
+  if (!instances_.empty()) checkSameStructure(instances_.front(), instance, instances_.size());
+  std::size_t block = 0;
+  instance.forEachStore([&](const auto& s) {
+    using Type = typename std::decay_t<decltype(s)>::Type;
+    std::size_t next = 0;
+    for (const auto& p : s.params) appendColumn<Type>(p, &params_[block], &next);
+    ++block;
+  });
+  Eigen::VectorXd loads(7);
+  loads << instance.externalForce_B(), instance.externalTorque_B(), instance.gravityMu();
+  appendColumn(loads, &loads_);
+  appendColumn(x0, &states_);
+  instances_.push_back(instance);
+  return instances_.size() - 1;
+}
+
+const StateLayout& BatchModel::layout() const {
+  if (instances_.empty()) throw std::logic_error("BatchModel: no instance added");
+  return instances_.front().layout();
+}
+
+namespace {
+// The rules of integrate() for RK4; returns the step count.
+long checkedSteps(const BatchSettings& s) {
+  checkParamRule("simulation.dt", gen::ParamRule::kPositive, s.dt);
+  checkParamRule("simulation.duration", gen::ParamRule::kNonNegative, s.duration);
+  if (s.outputEvery < 1) throw InputError("simulation.output_every: must be >= 1");
+  return stepCount(s.duration, s.dt);
+}
+}  // namespace
+
+std::vector<double> batchOutputTimes(const BatchSettings& settings) {
+  const long n = checkedSteps(settings);
+  std::vector<double> times{0.0};
+  for (long i = 1; i <= n; ++i) {
+    if (i % settings.outputEvery == 0 || i == n) {
+      times.push_back(detail::rk4StepEndTime(i, n, settings.dt, settings.duration));
+    }
+  }
+  return times;
+}
+
+BatchShape batchShape(const BatchModel& model, const BatchSettings& s) {
+  const long n = checkedSteps(s);
+  BatchShape shape;
+  shape.instances = model.size();
+  shape.outputs = 1 + static_cast<std::size_t>(n / s.outputEvery) + (n % s.outputEvery != 0 ? 1 : 0);
+  shape.states = model.size() ? static_cast<std::size_t>(model.layout().size()) : 0;
+  return shape;
+}
+
+BatchStats batchRollout(const BatchModel& model, const BatchSettings& settings, const BatchOutputs& outputs) {
+  const BatchShape shape = batchShape(model, settings);
+  if (model.size() == 0) throw std::invalid_argument("batchRollout: the batch has no instance");
+  if (!outputs.finalStates || !outputs.failedStep) {
+    throw std::invalid_argument("batchRollout: finalStates and failedStep are required");
+  }
+  BatchStats stats;
+  stats.simd = settings.simd ? selectSimdTarget(*settings.simd, "BatchSettings.simd") : selectSimdTarget();
+  const std::size_t groups = (model.size() + static_cast<std::size_t>(simdLanes(stats.simd)) - 1) /
+                             static_cast<std::size_t>(simdLanes(stats.simd));
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  stats.threads = static_cast<unsigned>(
+      std::min<std::size_t>(settings.threads ? settings.threads : cores, groups));
+  stats.steps = stepCount(settings.duration, settings.dt);
+
+  ArraySink sink(model, shape, outputs, stats.threads);
+  std::atomic<std::size_t> nextGroup{0};
+  std::atomic<bool> stopped{false};
+  detail::BatchJob job;
+  job.model = &model;
+  job.steps = stats.steps;
+  job.dt = settings.dt;
+  job.duration = settings.duration;
+  job.outputEvery = settings.outputEvery;
+  job.stopRequested = settings.stopRequested;
+  job.sink = &sink;
+  job.nextGroup = &nextGroup;
+  job.stopped = &stopped;
+  const auto run = stats.simd == SimdTarget::kAvx2 ? &detail::runBatchGroupsAvx2 : &detail::runBatchGroupsSse2;
+
+  // The first exception of any worker is rethrown here once every worker has stopped.
+  std::exception_ptr error;
+  std::mutex errorMutex;
+  const auto work = [&](unsigned worker) {
+    try {
+      run(job, worker);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(errorMutex);
+      if (!error) error = std::current_exception();
+      stopped = true;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (unsigned w = 1; w < stats.threads; ++w) threads.emplace_back(work, w);
+  work(0);
+  for (std::thread& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  stats.stopped = stopped.load();
+  stats.failed = static_cast<std::size_t>(
+      std::count_if(outputs.failedStep, outputs.failedStep + model.size(), [](std::int64_t s) { return s != 0; }));
+  return stats;
+}
+
+}  // namespace backsub

@@ -1,0 +1,150 @@
+#pragma once
+// The batch rollout over lanes of one SIMD architecture, included by each kernel_<arch>.cpp.
+// Every template here is instantiated over that architecture's batch type only, so the kernel
+// files share no instantiation with each other or with the generic files.
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include <backsub/detail/rk4.h>
+#include <backsub/dynamics.h>
+#include <backsub/mrp.h>
+
+#include "batch_scalar.h"
+#include "kernel.h"
+
+namespace backsub::detail {
+
+template <class B>
+B lanesOf(const std::vector<double>& row, std::size_t first) {
+  constexpr std::size_t W = B::size;
+  if (first + W <= row.size()) return B::load_unaligned(row.data() + first);
+  // The last group is padded with copies of the last instance (valid parameters, results unused).
+  std::array<double, W> padded;
+  for (std::size_t l = 0; l < W; ++l) padded[l] = row[std::min(first + l, row.size() - 1)];
+  return B::load_unaligned(padded.data());
+}
+
+// Effector `effector` of type T, lanes `first`.. from the structure-of-arrays rows of its block.
+template <class B, template <typename> class T>
+typename T<B>::Params laneParams(const BatchModel::Rows& rows, std::size_t effector,
+                                 std::size_t first) {
+  typename T<B>::Params p;
+  std::size_t perEffector = 0;
+  T<B>::visitParams(p, [&](const char*, gen::ParamRule, auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, B>) {
+      ++perEffector;
+    } else {
+      perEffector += static_cast<std::size_t>(v.size());
+    }
+  });
+  std::size_t next = effector * perEffector;
+  T<B>::visitParams(p, [&](const char*, gen::ParamRule, auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, B>) {
+      v = lanesOf<B>(rows[next++], first);
+    } else {
+      for (Eigen::Index i = 0; i < v.size(); ++i) v.data()[i] = lanesOf<B>(rows[next++], first);
+    }
+  });
+  return p;
+}
+
+template <class B>
+ModelTpl<B> laneModel(const BatchModel& bm, std::size_t first) {
+  ModelTpl<B> m(laneParams<B, gen::Hub>(bm.params(0), 0, first));
+  forEachEffectorType([&](auto tag) {
+    using Tag = decltype(tag);
+    constexpr int block = blockOf<Tag::template Type>();
+    for (std::size_t i = 0; i < bm.layout().blocks()[block].count; ++i) {
+      m.add(tag, laneParams<B, Tag::template Type>(bm.params(block), i, first));
+    }
+  });
+  Eigen::Matrix<B, 3, 1> force, torque;
+  for (int j = 0; j < 3; ++j) {
+    force(j) = lanesOf<B>(bm.loads()[static_cast<std::size_t>(j)], first);
+    torque(j) = lanesOf<B>(bm.loads()[static_cast<std::size_t>(3 + j)], first);
+  }
+  m.setExternalLoads(force, torque);
+  m.setGravity(lanesOf<B>(bm.loads()[6], first));
+  return m;
+}
+
+// switchMrpShadowSet, lane by lane: the same shadow set where |sigma| > 1, nothing elsewhere.
+template <class B>
+void switchShadowSets(VectorX<B>* x) {
+  const Eigen::Matrix<B, 3, 1> sigma = x->template segment<3>(StateLayout::kAttitude);
+  const auto outside = sigma.squaredNorm() > B(1.0);
+  if (!xsimd::any(outside)) return;
+  const Eigen::Matrix<B, 3, 1> shadow = mrpShadow(sigma);
+  for (int j = 0; j < 3; ++j) {
+    (*x)(StateLayout::kAttitude + j) = xsimd::select(outside, shadow(j), sigma(j));
+  }
+}
+
+template <class B>
+void runGroup(const BatchJob& job, unsigned worker, std::size_t first) {
+  using V = VectorX<B>;
+  constexpr std::size_t W = B::size;
+  const BatchModel& bm = *job.model;
+  const std::size_t count = std::min(W, bm.size() - first);
+
+  // Everything the step loop needs, allocated before it.
+  const ModelTpl<B> model = laneModel<B>(bm, first);
+  WorkspaceTpl<B> ws(model);
+  const Eigen::Index n = model.layout().size();
+  V x(n), previous(n), k1(n), k2(n), k3(n), k4(n), tmp(n);
+  for (Eigen::Index i = 0; i < n; ++i) x(i) = lanesOf<B>(bm.initialStates()[static_cast<std::size_t>(i)], first);
+  std::vector<double> lanes(static_cast<std::size_t>(n) * W);
+  std::array<std::int64_t, W> failedStep{};
+  auto alive = B(0.0) == B(0.0);
+  const auto deliver = [&](std::size_t k) {
+    for (Eigen::Index i = 0; i < n; ++i) x(i).store_unaligned(lanes.data() + i * static_cast<Eigen::Index>(W));
+    for (std::size_t l = 0; l < count; ++l) {
+      job.sink->output(worker, first + l, k, lanes.data() + l, W, failedStep[l] == 0);
+    }
+  };
+  const auto f = [&](const V& in, V* out) { derivatives(model, ws, in, out); };
+
+  deliver(0);
+  std::size_t k = 1;
+  for (long i = 1; i <= job.steps; ++i) {
+    if ((job.stopRequested && *job.stopRequested != 0) || job.stopped->load(std::memory_order_relaxed)) {
+      job.stopped->store(true);
+      return;
+    }
+    const double h = rk4StepSize(i, job.steps, job.dt, job.duration);
+    previous = x;
+    rk4Stages(f, B(h), &x, &k1, &k2, &k3, &k4, &tmp);
+    switchShadowSets(&x);
+    auto finite = alive;
+    for (Eigen::Index j = 0; j < n; ++j) finite = finite && xsimd::isfinite(x(j));
+    if (xsimd::any(finite != alive)) {  // some lanes failed at this step: flag and freeze them
+      std::array<bool, W> was, is;
+      alive.store_unaligned(was.data());
+      finite.store_unaligned(is.data());
+      for (std::size_t l = 0; l < W; ++l) {
+        if (was[l] && !is[l]) failedStep[l] = i;
+      }
+      alive = finite;
+    }
+    if (!xsimd::all(alive)) {
+      for (Eigen::Index j = 0; j < n; ++j) x(j) = xsimd::select(alive, x(j), previous(j));
+    }
+    if (i % job.outputEvery == 0 || i == job.steps) deliver(k++);
+  }
+  for (Eigen::Index i = 0; i < n; ++i) x(i).store_unaligned(lanes.data() + i * static_cast<Eigen::Index>(W));
+  for (std::size_t l = 0; l < count; ++l) job.sink->finish(first + l, lanes.data() + l, W, failedStep[l]);
+}
+
+template <class B>
+void runGroups(const BatchJob& job, unsigned worker) {
+  const std::size_t groups = (job.model->size() + B::size - 1) / B::size;
+  for (std::size_t g = job.nextGroup->fetch_add(1); g < groups; g = job.nextGroup->fetch_add(1)) {
+    runGroup<B>(job, worker, g * B::size);
+    if (job.stopped->load()) return;
+  }
+}
+
+}  // namespace backsub::detail
