@@ -1,6 +1,7 @@
 find_package(benchmark REQUIRED)
 
-add_executable(backsub_bench backsub_bench.cpp)
+add_executable(backsub_bench backsub_bench.cpp batch_bench.cpp)
+target_include_directories(backsub_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(backsub_bench PRIVATE backsub::backsub benchmark::benchmark)
 backsub_strict_warnings(backsub_bench)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bench_config)

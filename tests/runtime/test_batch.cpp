@@ -8,6 +8,7 @@
 #include <backsub/integrators.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <regex>
 #include <string>
@@ -20,15 +21,15 @@ namespace {
 
 using namespace testsupport;
 
-struct Run {
+struct BatchRun {
   BatchShape shape;
   BatchStats stats;
   std::vector<double> states, diagnostics, finals;
   std::vector<std::int64_t> failed;
 };
 
-Run rollout(const BatchModel& model, const BatchSettings& settings) {
-  Run r;
+BatchRun rollout(const BatchModel& model, const BatchSettings& settings) {
+  BatchRun r;
   r.shape = batchShape(model, settings);
   r.states.resize(r.shape.instances * r.shape.outputs * r.shape.states);
   r.diagnostics.resize(r.shape.instances * r.shape.outputs * BatchShape::kDiagnostics);
@@ -71,8 +72,8 @@ BatchSettings settings100s() {
 TEST(Batch, MatchesEachInstanceRunAloneOver100Seconds) {
   const BatchModel batch = dispersed(6, countsOfEach(2));  // 6: the last lane group is partial
   const BatchSettings s = settings100s();
-  const Run r = rollout(batch, s);
-  ASSERT_EQ(r.shape.outputs, 5u);
+  const BatchRun r = rollout(batch, s);
+  ASSERT_EQ(r.shape.outputs, 41u);  // t = 0 and every 2.5 s
   for (std::size_t i = 0; i < batch.size(); ++i) {
     EXPECT_EQ(r.failed[i], 0);
     IntegratorSettings rk4;
@@ -92,10 +93,14 @@ TEST(Batch, MatchesEachInstanceRunAloneOver100Seconds) {
     const double* bd = &r.diagnostics[i * diags.size()];
     double scale = 0;
     for (double v : states) scale = std::max(scale, std::abs(v));
+    double worst = 0;
     for (std::size_t j = 0; j < states.size(); ++j) {
+      worst = std::max(worst, std::abs(bs[j] - states[j]) / (std::abs(states[j]) + scale));
       ASSERT_LE(std::abs(bs[j] - states[j]), 1e-12 * (std::abs(states[j]) + scale))
           << "instance " << i << ", output " << j / r.shape.states << ", state " << j % r.shape.states;
     }
+    RecordProperty("worst_relative_state_difference_" + std::to_string(i), std::to_string(worst));
+    std::printf("instance %zu: worst relative state difference %.3g\n", i, worst);
     for (std::size_t c = 0; c < BatchShape::kDiagnostics; ++c) {
       double cScale = 0;
       for (std::size_t k = 0; k < r.shape.outputs; ++k) cScale = std::max(cScale, std::abs(diags[k * BatchShape::kDiagnostics + c]));
@@ -138,15 +143,15 @@ TEST(Batch, EverySimdTargetAndThreadCountGivesTheSameBits) {
   s.outputEvery = 50;
   s.threads = 1;
   s.simd = SimdTarget::kSse2;
-  const Run sse2 = rollout(batch, s);
+  const BatchRun sse2 = rollout(batch, s);
   s.simd = SimdTarget::kAvx2;
-  const Run avx2 = rollout(batch, s);
+  const BatchRun avx2 = rollout(batch, s);
   s.threads = 3;
-  const Run threaded = rollout(batch, s);
+  const BatchRun threaded = rollout(batch, s);
   EXPECT_EQ(sse2.stats.simd, SimdTarget::kSse2);
   EXPECT_EQ(avx2.stats.simd, SimdTarget::kAvx2);
   EXPECT_EQ(threaded.stats.threads, 2u);  // 7 instances are 2 groups of 4 lanes
-  for (const Run* r : {&avx2, &threaded}) {
+  for (const BatchRun* r : {&avx2, &threaded}) {
     EXPECT_TRUE(sameBits(sse2.states, r->states));
     EXPECT_TRUE(sameBits(sse2.diagnostics, r->diagnostics));
     EXPECT_TRUE(sameBits(sse2.finals, r->finals));
@@ -179,8 +184,8 @@ TEST(Batch, NonFiniteInstancesAreFlaggedAndFrozen) {
   s.dt = 0.05;
   s.duration = 200.0;
   s.outputEvery = 100;
-  const Run r = rollout(batch, s);
-  const Run others = rollout(withoutStiff, s);
+  const BatchRun r = rollout(batch, s);
+  const BatchRun others = rollout(withoutStiff, s);
 
   Eigen::VectorXd x = stiffX0;
   IntegratorSettings rk4;

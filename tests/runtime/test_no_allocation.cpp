@@ -2,6 +2,7 @@
 // replaced by a counting version for this executable only.
 #include <gtest/gtest.h>
 
+#include <backsub/batch.h>
 #include <backsub/integrators.h>
 
 #include <atomic>
@@ -9,6 +10,8 @@
 #include <cstddef>
 #include <cstdlib>
 #include <new>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "random_system.h"
@@ -150,6 +153,42 @@ TEST(NoAllocation, RK4StepsWithAWarmWorkspace) {
   EXPECT_EQ(now().newCalls - before.newCalls, 0);
   EXPECT_EQ(now().mallocCalls - before.mallocCalls, 0);
   EXPECT_TRUE(x.allFinite());
+}
+
+// The batch rollout allocates only before each lane group starts stepping: a run 200 times as
+// long (with the same number of outputs) allocates exactly as often, on one thread and on two.
+TEST(NoAllocation, BatchRolloutStepLoop) {
+  BatchModel batch;
+  for (std::uint64_t i = 0; i < 6; ++i) {
+    Model sc = plausibleSpacecraft(countsOfEach(2), 10 + i);
+    sc.setGravity(3.986004415e14);
+    Eigen::VectorXd x = plausibleState(sc, 20 + i);
+    x.segment<3>(StateLayout::kPosition) = Vec3(7000e3, 0, 0);
+    batch.add(sc, x);
+  }
+  for (unsigned threads : {1u, 2u}) {
+    const auto allocations = [&](double duration) {
+      BatchSettings s;
+      s.dt = 1e-3;
+      s.duration = duration;
+      s.outputEvery = 1000000;  // t = 0 and the end only
+      s.threads = threads;
+      const BatchShape shape = batchShape(batch, s);
+      std::vector<double> states(shape.instances * shape.outputs * shape.states);
+      std::vector<double> diags(shape.instances * shape.outputs * BatchShape::kDiagnostics);
+      std::vector<double> finals(shape.instances * shape.states);
+      std::vector<std::int64_t> failed(shape.instances);
+      const Counts before = now();
+      const BatchStats stats = batchRollout(batch, s, {states.data(), diags.data(), finals.data(), failed.data()});
+      const Counts after = now();
+      EXPECT_EQ(stats.failed, 0u);
+      return std::pair<long, long>(after.newCalls - before.newCalls, after.mallocCalls - before.mallocCalls);
+    };
+    const auto shortRun = allocations(0.01);  // 10 steps
+    const auto longRun = allocations(2.0);    // 2000 steps
+    EXPECT_GT(shortRun.first + shortRun.second, 0);  // the setup is seen
+    EXPECT_EQ(shortRun, longRun) << threads << " threads";
+  }
 }
 
 }  // namespace
