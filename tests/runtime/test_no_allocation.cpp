@@ -184,6 +184,7 @@ TEST(NoAllocation, BatchRolloutStepLoop) {
       EXPECT_EQ(stats.failed, 0u);
       return std::pair<long, long>(after.newCalls - before.newCalls, after.mallocCalls - before.mallocCalls);
     };
+    allocations(0.01);  // the process's first threads allocate once, on their first start
     const auto shortRun = allocations(0.01);  // 10 steps
     const auto longRun = allocations(2.0);    // 2000 steps
     EXPECT_GT(shortRun.first + shortRun.second, 0);  // the setup is seen
