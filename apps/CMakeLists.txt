@@ -16,6 +16,9 @@ add_executable(backsub_cli
   report.cpp
   inspect.cpp
   linearize.cpp
+  batch.cpp
+  batch_file.cpp
+  interrupt.cpp
   matrix_export.cpp
   input.cpp
   json_text.cpp
@@ -24,7 +27,9 @@ add_executable(backsub_cli
   runnable.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp")
 target_include_directories(backsub_cli PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(backsub_cli PRIVATE backsub::backsub nlohmann_json::nlohmann_json)
+# The batch results file (docs/batch-file.md).
+find_package(netCDF REQUIRED)
+target_link_libraries(backsub_cli PRIVATE backsub::backsub nlohmann_json::nlohmann_json netCDF::netcdf)
 set_target_properties(backsub_cli PROPERTIES
   OUTPUT_NAME backsub
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/apps")

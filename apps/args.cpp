@@ -1,4 +1,6 @@
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <string_view>
 
 #include "cli.h"
@@ -15,13 +17,15 @@ struct Spec {
   bool final;  // --final
   bool method;
   bool json;
+  bool batch;  // --overrides, --count, --seed, --threads, --simd
 };
 
 constexpr Spec kSpecs[] = {
-    {"simulate", false, true, true, true, true},
-    {"derivatives", true, false, false, true, true},  // its output is JSON anyway; --json is accepted
-    {"validate", true, false, false, false, false},
-    {"linearize", true, true, false, false, true},
+    {"simulate", false, true, true, true, true, false},
+    {"derivatives", true, false, false, true, true, false},  // its output is JSON anyway; --json is accepted
+    {"validate", true, false, false, false, false, false},
+    {"linearize", true, true, false, false, true, false},
+    {"batch", true, true, false, false, false, true},
 };
 
 const Spec* findSpec(const std::string& command) {
@@ -32,6 +36,28 @@ const Spec* findSpec(const std::string& command) {
 }
 
 bool isHelp(const std::string& arg) { return arg == "--help" || arg == "-h" || arg == "help"; }
+
+// A whole decimal number in [lo, hi], for --count, --seed and --threads.
+unsigned long long parseCount(const std::string& name, const std::string& value, unsigned long long lo,
+                              unsigned long long hi) {
+  unsigned long long v = 0;
+  const bool digits = !value.empty() && value.find_first_not_of("0123456789") == std::string::npos;
+  if (digits) {
+    try {
+      v = std::stoull(value);
+    } catch (const std::out_of_range&) {
+      v = hi + (hi < ~0ull ? 1 : 0);
+    }
+  }
+  if (!digits || v < lo || v > hi) {
+    throw UsageError(name + ": must be a whole number from " + std::to_string(lo) + " to " +
+                     std::to_string(hi) + ", is '" + value + "'");
+  }
+  return v;
+}
+
+// The most instances `batch --count` makes: 16 Mi, a few GB of results for a small scenario.
+constexpr unsigned long long kMaxBatchCount = 1ull << 24;
 
 }  // namespace
 
@@ -57,6 +83,14 @@ commands:
       and its modes: frequency, damping, mode shape, hub-rotation participation.
       --json             A, B and the modes as one JSON object (SPEC section 6)
       --out FILE         A, B and the modes for NumPy (.npz) or MATLAB / scipy.io (.mat)
+  batch SCENARIO.json (--overrides FILE.json | --count N [--seed S]) --out FILE.nc
+        [--threads T] [--simd sse2|avx2]
+      Runs many instances of the scenario's spacecraft together (SIMD lanes and threads, RK4)
+      and writes every instance's states and diagnostics to one NetCDF-4 file.
+      --overrides FILE   {"instances": [{"hub.mass": 760, "hinged_rigid_bodies[0].k": 20}, ...]}
+      --count N          N instances with built-in random dispersions (seed S, default 1)
+      --threads T        worker threads (default: every core)
+      --simd NAME        force an instruction set (default: BACKSUB_SIMD or the widest)
   help, --help
       This text.
 
@@ -108,8 +142,10 @@ Options parseArgs(const std::vector<std::string>& args) {
       value = arg.substr(eq + 1);
       inlineValue = true;
     }
+    const bool batchOption = name == "--overrides" || name == "--count" || name == "--seed" ||
+                             name == "--threads" || name == "--simd";
     const bool takesValue = (spec->out && name == "--out") || (spec->final && name == "--final") ||
-                            (spec->method && name == "--method");
+                            (spec->method && name == "--method") || (spec->batch && batchOption);
     const bool isFlag = spec->json && name == "--json";
     if (!takesValue && !isFlag) {
       throw UsageError("unknown option '" + name + "' for '" + spec->command + "'" + kHint);
@@ -133,6 +169,20 @@ Options parseArgs(const std::vector<std::string>& args) {
     if (name == "--out") options.outPath = value;
     if (name == "--final") options.finalPath = value;
     if (name == "--method") options.method = parseMethod(value);
+    if (name == "--overrides") options.overridesPath = value;
+    if (name == "--count") options.count = static_cast<long>(parseCount(name, value, 1, kMaxBatchCount));
+    if (name == "--seed") options.seed = parseCount(name, value, 0, ~0ull);
+    if (name == "--threads") options.threads = static_cast<unsigned>(parseCount(name, value, 1, 1024));
+    if (name == "--simd") options.simd = value;
+  }
+  if (spec->batch) {
+    if (options.outPath.empty()) throw UsageError("batch: --out FILE.nc is required" + std::string(kHint));
+    if (options.overridesPath.empty() == (options.count == 0)) {
+      throw UsageError("batch: give either --overrides FILE.json or --count N" + std::string(kHint));
+    }
+    if (!options.overridesPath.empty() && seen.count("--seed")) {
+      throw UsageError("batch: --seed goes with --count, not --overrides" + std::string(kHint));
+    }
   }
   if (spec->scenarioRequired && !haveScenario) {
     throw UsageError(std::string(spec->command) + ": missing SCENARIO.json argument" + kHint);

@@ -69,6 +69,9 @@ class Writer {
   void text(int v, const char* name, const std::string& value) {
     check(nc_put_att_text(id_, v, name, value.size(), value.c_str()), name);
   }
+  void number(int v, const char* name, double value) {
+    check(nc_put_att_double(id_, v, name, NC_DOUBLE, 1, &value), name);
+  }
   void endDefinitions() { check(nc_enddef(id_), "nc_enddef"); }
   void put(int v, const double* data) { check(nc_put_var_double(id_, v, data), "nc_put_var_double"); }
   void put(int v, const long long* data) { check(nc_put_var_longlong(id_, v, data), "nc_put_var_longlong"); }
@@ -142,10 +145,10 @@ std::string batchFileBytes(const BatchFileContents& c) {
   w.text(NC_GLOBAL, "format", "backsub-batch 1 (docs/batch-file.md)");
   w.text(NC_GLOBAL, "integrator", "rk4");
   w.text(NC_GLOBAL, "simd", simdTargetName(c.stats.simd));
-  w.text(NC_GLOBAL, "threads", std::to_string(c.stats.threads));
-  w.text(NC_GLOBAL, "dt", std::to_string(c.settings.dt));
-  w.text(NC_GLOBAL, "duration", std::to_string(c.settings.duration));
-  w.text(NC_GLOBAL, "output_every", std::to_string(c.settings.outputEvery));
+  w.number(NC_GLOBAL, "threads", c.stats.threads);
+  w.number(NC_GLOBAL, "dt", c.settings.dt);
+  w.number(NC_GLOBAL, "duration", c.settings.duration);
+  w.number(NC_GLOBAL, "output_every", c.settings.outputEvery);
   for (const auto& [name, value] : c.attributes) w.text(NC_GLOBAL, name.c_str(), value);
   w.endDefinitions();
 

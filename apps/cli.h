@@ -18,12 +18,18 @@ class UsageError : public InputError {
 };
 
 struct Options {
-  std::string command;       // "simulate", "derivatives", "validate", "linearize" or "help"
+  std::string command;       // "simulate", "derivatives", "validate", "linearize", "batch" or "help"
   std::string scenarioPath;  // empty: the built-in default (simulate only)
   std::string outPath;       // --out
   std::string finalPath;     // --final
   Method method = Method::kBackSubstitution;
   bool json = false;
+  // batch
+  std::string overridesPath;  // --overrides
+  long count = 0;             // --count (0: not given)
+  unsigned long long seed = 1;  // --seed
+  unsigned threads = 0;       // --threads (0: every core)
+  std::string simd;           // --simd (empty: BACKSUB_SIMD or the widest)
 };
 
 // Throws UsageError (unknown subcommand or option, missing value or argument) or InputError
@@ -35,5 +41,6 @@ int runSimulate(const Options& options);
 int runDerivatives(const Options& options);
 int runValidate(const Options& options);
 int runLinearize(const Options& options);
+int runBatch(const Options& options);
 
 }  // namespace backsub::cli

@@ -35,6 +35,7 @@ int run(const std::vector<std::string>& args) {
   if (options.command == "simulate") return runSimulate(options);
   if (options.command == "derivatives") return runDerivatives(options);
   if (options.command == "linearize") return runLinearize(options);
+  if (options.command == "batch") return runBatch(options);
   return runValidate(options);
 }
 

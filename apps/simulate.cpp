@@ -14,6 +14,7 @@
 
 #include "cli.h"
 #include "input.h"
+#include "interrupt.h"
 #include "output_file.h"
 #include "progress.h"
 #include "report.h"
@@ -22,35 +23,6 @@ namespace backsub::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-volatile std::sig_atomic_t gInterrupted = 0;
-extern "C" void onInterrupt(int) { gInterrupted = 1; }
-
-// SIGINT or SIGTERM stops the integration after the current step, so that the temporary files
-// are removed and earlier outputs stay as they were. The handler is reset when it runs: a second
-// signal takes the default action at once, for a run that does not stop quickly enough.
-class InterruptGuard {
- public:
-  InterruptGuard() {
-    gInterrupted = 0;
-    struct sigaction action {};
-    action.sa_handler = onInterrupt;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESETHAND;
-    sigaction(SIGINT, &action, &previousInt_);
-    sigaction(SIGTERM, &action, &previousTerm_);
-  }
-  ~InterruptGuard() {
-    sigaction(SIGINT, &previousInt_, nullptr);
-    sigaction(SIGTERM, &previousTerm_, nullptr);
-  }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-
- private:
-  struct sigaction previousInt_ {};
-  struct sigaction previousTerm_ {};
-};
 
 // Paths name the same file when their folder and name agree once links are followed; spelling
 // ("a.csv", "./a.csv", "dir/../a.csv") does not matter, and neither does whether it exists yet.
