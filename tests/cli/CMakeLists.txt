@@ -39,3 +39,13 @@ if(TARGET backsub_cli AND BACKSUB_PYTHON)
                    ${CMAKE_CURRENT_SOURCE_DIR}/test_linearize_export.py)
   set_tests_properties(cli.linearize.export PROPERTIES TIMEOUT 120)
 endif()
+
+# `backsub batch`: the NetCDF-4 file read by xarray, each instance against `backsub simulate`.
+if(TARGET backsub_cli AND BACKSUB_PYTHON)
+  add_test(NAME cli.batch
+           COMMAND ${CMAKE_COMMAND} -E env BACKSUB_EXE=$<TARGET_FILE:backsub_cli>
+                   BACKSUB_SOURCE_DIR=${PROJECT_SOURCE_DIR} PYTHONDONTWRITEBYTECODE=1
+                   ${BACKSUB_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/test_batch_cli.py)
+  set_tests_properties(cli.batch PROPERTIES TIMEOUT 120)
+endif()

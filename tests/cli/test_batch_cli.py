@@ -1,0 +1,134 @@
+"""`backsub batch`: the NetCDF-4 file opened with xarray (named dimensions, units), every instance
+against its own `backsub simulate --out` history (an independent run of the same scenario with
+that instance's overrides), and refusals: exit 2, one stderr line naming the field, no file."""
+import json
+import os
+import subprocess
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+
+EXE = os.environ.get("BACKSUB_EXE", "")
+SCENARIO = os.path.join(os.environ.get("BACKSUB_SOURCE_DIR", ""), "scenarios", "default.json")
+
+
+def backsub(*args, cwd=None):
+    return subprocess.run([EXE, *args], capture_output=True, text=True, timeout=120, cwd=cwd)
+
+
+@pytest.fixture()
+def short_scenario(tmp_path):
+    """The default scenario shortened to 20 s with outputs every 1 s."""
+    with open(SCENARIO) as f:
+        doc = json.load(f)
+    doc["simulation"].update({"duration": 20.0, "dt": 0.01, "output_every": 100})
+    path = tmp_path / "short.json"
+    path.write_text(json.dumps(doc))
+    return path, doc
+
+
+OVERRIDES = [{}, {"hub.mass": 800.0, "hinged_rigid_bodies[1].k": 60.0},
+             {"hub.omega_BN_B": [0.02, 0.0, -0.01], "linear_spring_mass_dampers[0].rho": 0.05}]
+
+
+def test_file_opens_in_xarray_and_matches_single_runs(tmp_path, short_scenario):
+    path, doc = short_scenario
+    overrides = tmp_path / "overrides.json"
+    overrides.write_text(json.dumps({"instances": OVERRIDES}))
+    out = tmp_path / "batch.nc"
+    proc = backsub("batch", str(path), "--overrides", str(overrides), "--out", str(out), "--threads", "2")
+    assert proc.returncode == 0, proc.stderr
+    ds = xr.open_dataset(out)
+    assert ds.states.dims == ("instance", "output", "state")
+    assert ds.sizes == {"instance": 3, "output": 21, "state": len(ds.state), "parameter": 6}
+    assert ds.time.units == "s" and ds.total_energy.units == "J"
+    assert ds.H_N_0.units == "kg m2 s-1"
+    assert list(ds.state_units.sel(state=["r_BN_N_0", "v_BN_N_0", "omega_BN_B_2"]).values) == \
+        ["m", "m s-1", "rad s-1"]
+    np.testing.assert_array_equal(ds.time.values, np.arange(21.0))
+    # In order of first appearance; an instance's own fields in sorted order.
+    assert list(ds.parameter.values) == ["hinged_rigid_bodies[1].k", "hub.mass", "hub.omega_BN_B[0]",
+                                         "hub.omega_BN_B[1]", "hub.omega_BN_B[2]",
+                                         "linear_spring_mass_dampers[0].rho"]
+    assert float(ds.parameters.sel(instance=1, parameter="hub.mass")) == 800.0
+    assert np.isnan(float(ds.parameters.sel(instance=0, parameter="hub.mass")))  # not varied there
+    assert (ds.failed_step.values == 0).all() and np.isnan(ds.failure_time.values).all()
+
+    for i, o in enumerate(OVERRIDES):
+        single = json.loads(json.dumps(doc))
+        for key, value in o.items():
+            if key == "hub.mass":
+                single["hub"]["mass"] = value
+            elif key == "hub.omega_BN_B":
+                single["hub"]["omega_BN_B"] = value
+            elif key == "hinged_rigid_bodies[1].k":
+                single["hinged_rigid_bodies"][1]["k"] = value
+            elif key == "linear_spring_mass_dampers[0].rho":
+                single["linear_spring_mass_dampers"][0]["rho"] = value
+        sp = tmp_path / f"single{i}.json"
+        sp.write_text(json.dumps(single))
+        csv = tmp_path / f"single{i}.csv"
+        proc = backsub("simulate", str(sp), "--out", str(csv))
+        assert proc.returncode == 0, proc.stderr
+        history = pd.read_csv(csv)
+        names = list(ds.state.values)
+        alone = history[names].to_numpy()
+        batch = ds.states.sel(instance=i).values
+        scale = np.abs(alone).max()
+        # docs/batch.md: the batch sums some reductions in another order and uses xsimd's sin/cos.
+        assert np.all(np.abs(batch - alone) <= 1e-12 * (np.abs(alone) + scale))
+        energy = history["total_energy"].to_numpy()
+        assert np.all(np.abs(ds.total_energy.sel(instance=i).values - energy) <= 1e-12 * np.abs(energy).max())
+        np.testing.assert_array_equal(ds.final_state.sel(instance=i).values, batch[-1])
+
+
+def test_dispersions_are_reproducible_and_instance_0_is_nominal(tmp_path, short_scenario):
+    path, _ = short_scenario
+    a, b, c = (tmp_path / n for n in ("a.nc", "b.nc", "c.nc"))
+    for out, seed in ((a, "5"), (b, "5"), (c, "6")):
+        proc = backsub("batch", str(path), "--count", "5", "--seed", seed, "--out", str(out))
+        assert proc.returncode == 0, proc.stderr
+    da, db, dc = (xr.open_dataset(p) for p in (a, b, c))
+    np.testing.assert_array_equal(da.states.values, db.states.values)
+    assert not np.array_equal(da.parameters.values[1:], dc.parameters.values[1:])
+    np.testing.assert_array_equal(da.states.values[0], dc.states.values[0])  # nominal either way
+    assert float(da.parameters.sel(instance=0, parameter="hub.mass")) == 750.0
+
+
+@pytest.mark.parametrize("args, overrides, message", [
+    ([], None, "batch: give either --overrides FILE.json or --count N"),
+    (["--count", "0"], None, "--count: must be a whole number from 1"),
+    (["--count", "3", "--simd", "neon"], None, "--simd: must be sse2 or avx2"),
+    (["--overrides", "@O@"], {"instances": [{}, {"hub.mass": -1}]}, "@O@: instances[1]: hub.mass: must be > 0"),
+    (["--overrides", "@O@"], {"instances": [{"hub.nope": 1}]}, "@O@: instances[0]: hub.nope: unknown field"),
+    (["--overrides", "@O@"], {"instances": [{"hinged_rigid_bodies[99].k": 1}]},
+     "@O@: instances[0]: 'hinged_rigid_bodies[99].k': no such object in the scenario"),
+    (["--overrides", "@O@"], {"instances": [{}, {"hinged_rigid_bodies": []}]},
+     "@O@: instances[1]: has 0 hinged_rigid_bodies"),
+    (["--overrides", "@O@"], {"instances": []}, "@O@: instances: must be a non-empty array"),
+])
+def test_refusals_exit_2_and_write_nothing(tmp_path, short_scenario, args, overrides, message):
+    path, _ = short_scenario
+    opath = str(tmp_path / "o.json")
+    if overrides is not None:
+        with open(opath, "w") as f:
+            json.dump(overrides, f)
+    before = sorted(os.listdir(tmp_path))
+    args = [a.replace("@O@", opath) for a in args]
+    proc = backsub("batch", str(path), *args, "--out", str(tmp_path / "out.nc"))
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("backsub: " + message.replace("@O@", opath)), proc.stderr
+    assert sorted(os.listdir(tmp_path)) == before
+
+
+def test_rkf45_scenarios_are_refused(tmp_path, short_scenario):
+    _, doc = short_scenario
+    doc["simulation"]["integrator"] = "rkf45"
+    path = tmp_path / "rkf45.json"
+    path.write_text(json.dumps(doc))
+    proc = backsub("batch", str(path), "--count", "2", "--out", str(tmp_path / "out.nc"))
+    assert proc.returncode == 2 and "simulation.integrator: batch runs rk4 only" in proc.stderr
+    assert not (tmp_path / "out.nc").exists()
