@@ -35,3 +35,8 @@ backsub_runtime_test(runtime_no_allocation_test test_no_allocation.cpp)
 # Linear models: finite differences, closed forms, simulated frequencies of the default scenario.
 backsub_runtime_test(linearize_tests test_linearize.cpp)
 target_compile_definitions(linearize_tests PRIVATE BACKSUB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The AVX2 kernel object shares no AVX code with generic files (docs/simd-dispatch.md).
+add_test(NAME runtime.batch_kernel_isolation
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_kernel_isolation.sh
+                 $<TARGET_OBJECTS:backsub_batch_avx2> backsub_xsimd_avx2)
