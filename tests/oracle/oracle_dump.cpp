@@ -6,14 +6,8 @@
 //   diagnostics   Model::diagnostics
 //   state         the packed state vector (for debugging the layout)
 //
-// Input (SPEC parameter names; effector lists and "external" optional), generic over every
-// generated type (gen::EffectorTypes): one list per type, named by its kListName, each entry its
-// Params fields (visitParams names) plus, per coordinate name c in kCoordNames, "c" and "c_dot":
-//   {"hub": {<RigidHub params>, "r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B"},
-//    "<kListName>": [{<params>, "<coord>", "<coord>_dot", ...}, ...], ...,
-//    "external": {"force_B", "torque_B"}}
-// Unknown top-level keys are rejected (a misspelt list would otherwise be silently empty).
-// Deliberately no validation of values beyond shapes: this is a test tool, not the scenario loader.
+// Input: a scenario file's text (docs/scenario-format.md), read, validated and built by the
+// library's own loader, so the oracle checks the same path the command line takes.
 //
 // `oracle_dump --list-types` prints the registry instead: the hub's and every effector type's
 // type name, list name, coordinate names and parameters (name, rule, shape), in state order.
@@ -33,55 +27,11 @@
 #include <backsub/backsub.h>
 #include "method_names.h"
 #include <backsub/full_matrix.h>
+#include <backsub/scenario.h>
 
 namespace {
 
 using nlohmann::json;
-
-double num(const json& j, const std::string& what) {
-  if (!j.is_number()) throw std::runtime_error(what + ": expected a number");
-  return j.get<double>();
-}
-
-backsub::Vec3 vec3(const json& j, const std::string& what) {
-  if (!j.is_array() || j.size() != 3) throw std::runtime_error(what + ": expected 3 numbers");
-  backsub::Vec3 v;
-  for (int i = 0; i < 3; ++i) v(i) = num(j[static_cast<std::size_t>(i)], what);
-  return v;
-}
-
-backsub::Mat3 mat3(const json& j, const std::string& what) {
-  if (!j.is_array() || j.size() != 3) throw std::runtime_error(what + ": expected 3 rows");
-  backsub::Mat3 m;
-  for (int i = 0; i < 3; ++i) m.row(i) = vec3(j[static_cast<std::size_t>(i)], what).transpose();
-  return m;
-}
-
-const json& field(const json& obj, const std::string& name, const std::string& path) {
-  if (!obj.is_object() || !obj.contains(name)) throw std::runtime_error(path + "." + name + ": missing");
-  return obj.at(name);
-}
-
-// Fills a generated Params struct from a JSON object through visitParams.
-template <template <typename> class T>
-typename T<double>::Params readParams(const json& obj, const std::string& path) {
-  typename T<double>::Params p;
-  T<double>::visitParams(p, [&](const char* name, backsub::gen::ParamRule /*rule*/, auto& member) {
-    using M = std::decay_t<decltype(member)>;
-    const std::string where = path + "." + name;
-    const json& j = field(obj, name, path);
-    if constexpr (std::is_same_v<M, double>) {
-      member = num(j, where);
-    } else if constexpr (std::is_same_v<M, backsub::Vec3>) {
-      member = vec3(j, where);
-    } else if constexpr (std::is_same_v<M, backsub::Mat3>) {
-      member = mat3(j, where);
-    } else {
-      static_assert(sizeof(M) == 0, "oracle_dump: unsupported parameter type");
-    }
-  });
-  return p;
-}
 
 std::string fmt(double x) {
   if (!std::isfinite(x)) return "null";
@@ -161,64 +111,10 @@ int listTypes() {
 }
 
 int run() {
-  const json in = json::parse(std::cin);
-  const json& hubJ = field(in, "hub", "input");
-
-  // Every top-level key must be known: "hub", "external" or some type's list.
-  for (const auto& item : in.items()) {
-    bool known = item.key() == "hub" || item.key() == "external";
-    backsub::forEachEffectorType(
-        [&](auto tag) { known = known || item.key() == decltype(tag)::Effector::kListName; });
-    if (!known) throw std::runtime_error("input." + item.key() + ": unknown key");
-  }
-
-  backsub::HubParams hubParams = readParams<backsub::gen::RigidHub>(hubJ, "hub");
-  backsub::Model sc(hubParams);
-
-  const json empty = json::array();
-  auto listOf = [&](const char* name) -> const json& {
-    if (!in.contains(name)) return empty;
-    if (!in.at(name).is_array()) throw std::runtime_error(std::string("input.") + name + ": expected a list");
-    return in.at(name);
-  };
-  backsub::forEachEffectorType([&](auto tag) {
-    using E = typename decltype(tag)::Effector;
-    const json& list = listOf(E::kListName);
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      sc.add(tag, readParams<decltype(tag)::template Type>(
-                      list[i], std::string(E::kListName) + "[" + std::to_string(i) + "]"));
-    }
-  });
-  if (in.contains("external")) {
-    const json& ext = in.at("external");
-    sc.setExternalLoads(vec3(field(ext, "force_B", "external"), "external.force_B"),
-                        vec3(field(ext, "torque_B", "external"), "external.torque_B"));
-  }
-
-  backsub::HubState hs;
-  hs.r_BN_N = vec3(field(hubJ, "r_BN_N", "hub"), "hub.r_BN_N");
-  hs.v_BN_N = vec3(field(hubJ, "v_BN_N", "hub"), "hub.v_BN_N");
-  hs.sigma_BN = vec3(field(hubJ, "sigma_BN", "hub"), "hub.sigma_BN");
-  hs.omega_BN_B = vec3(field(hubJ, "omega_BN_B", "hub"), "hub.omega_BN_B");
-  Eigen::VectorXd x = sc.layout().pack(hs);
-  if (static_cast<std::size_t>(x.size()) != static_cast<std::size_t>(sc.layout().size())) {
-    throw std::runtime_error("pack(hub) size differs from the layout size");
-  }
-  // State layout (state_layout.h): per effector its kNumCoords coordinates, then their rates.
-  backsub::forEachEffectorType([&](auto tag) {
-    using E = typename decltype(tag)::Effector;
-    const json& list = listOf(E::kListName);
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string path = std::string(E::kListName) + "[" + std::to_string(i) + "]";
-      const auto off = static_cast<Eigen::Index>(sc.layout().coordinates(tag, i));
-      for (int c = 0; c < E::kNumCoords; ++c) {
-        const std::string coord = E::kCoordNames[static_cast<std::size_t>(c)];
-        const std::string rate = coord + "_dot";
-        x(off + c) = num(field(list[i], coord, path), path + "." + coord);
-        x(off + E::kNumCoords + c) = num(field(list[i], rate, path), path + "." + rate);
-      }
-    }
-  });
+  const backsub::Scenario scenario =
+      backsub::parseScenario(backsub::readScenarioText(std::cin, "<stdin>"), "<stdin>");
+  const backsub::Model sc = backsub::buildModel(scenario);
+  const Eigen::VectorXd x = backsub::initialState(scenario, sc);
 
   Eigen::MatrixXd M;
   Eigen::VectorXd f;
