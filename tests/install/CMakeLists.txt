@@ -14,4 +14,6 @@ add_test(NAME install.example
     -DPYTHON=${BACKSUB_PYTHON} -DPYTHON_INSTALL_DIR=${BACKSUB_PYTHON_INSTALL_DIR}
     -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/one_panel.json
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_build_example.cmake)
-set_tests_properties(install.example PROPERTIES TIMEOUT 600 RESOURCE_LOCK build_tree)
+# The add_subdirectory consumer compiles the whole library again: ~6.5 min of CPU since the
+# batch kernels (issue 12); the timeout only guards against a hang.
+set_tests_properties(install.example PROPERTIES TIMEOUT 1200 RESOURCE_LOCK build_tree)
