@@ -1,20 +1,21 @@
 """Turns derivations into C++ source text: one joint CSE per function, rendered by Jinja2.
 
-`generate()` is a pure function from models to {relative path: text}; only __main__ writes files.
+What is generated is declared in generator/spec.py; this module only computes each function's
+body (temporaries and output entries as printed expressions) and hands specs and bodies to the
+templates, which write every line of C++ around them. `generate()` is a pure function from
+models to {relative path: text}; only __main__ writes files.
 """
 from __future__ import annotations
 
-import importlib
 import logging
-import pkgutil
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import jinja2
 import sympy as sp
 
-from generator import kane
+from generator import kane, spec
 from generator.constants import ConstantPool
 from generator.model import MATRIX3, SCALAR, VECTOR3, Model
 from generator.printer import ScalarPrinter
@@ -22,222 +23,180 @@ from generator.printer import ScalarPrinter
 log = logging.getLogger("generator")
 TEMPLATES = Path(__file__).resolve().parent.parent / "templates"
 HEADER_DIR = "include/backsub/generated"
-_CPP_TYPES = {SCALAR: "Scalar", VECTOR3: "Vec3<Scalar>", MATRIX3: "Mat3<Scalar>"}
-_CPP_ZERO = {SCALAR: "Scalar(0)", VECTOR3: "Vec3<Scalar>::Zero()", MATRIX3: "Mat3<Scalar>::Zero()"}
 
 
 def class_name(type_name: str) -> str:
     return "".join(part.capitalize() for part in type_name.split("_"))
 
 
-@dataclass
-class Argument:
-    cpp_type: str
-    name: str
-    symbols: list
-
-    def declaration(self, used: set) -> str:
-        symbols = self.symbols() if callable(self.symbols) else self.symbols
-        referenced = any(s in used for s in symbols)
-        return f"{self.cpp_type} {self.name}" if referenced else f"{self.cpp_type} /*{self.name}*/"
-
-
-@dataclass
-class Function:
-    name: str
-    doc: str
-    signature: str
-    body: list = field(default_factory=list)
+@dataclass(frozen=True)
+class Body:
+    """A generated function's body, every expression printed. numeric: no symbolic body; the
+    template calls the numeric reduction instead (backSubstitution of several coordinates)."""
+    temporaries: tuple = ()  # (name, expression)
+    assignments: tuple = ()  # (field, index, expression)
+    copies: tuple = ()       # (field, index, source field, source index): mirrors and transposes
+    unused: frozenset = frozenset()  # inputs it does not read, rendered as comments
     ops: int = 0
-    temporaries: int = 0
+    numeric: bool = False
 
 
-def load_models() -> list[Model]:
-    """Every model module under generator/models, the hub first, then by (order, type name)."""
-    import generator.models as package
-    models = []
-    for info in sorted(pkgutil.iter_modules(package.__path__), key=lambda i: i.name):
-        module = importlib.import_module(f"generator.models.{info.name}")
-        for model in built_models(module):
-            model.check()
-            model.source = f"generator/models/{info.name}.py"
-            models.append(model)
-    names = [m.type_name for m in models]
+def load_models() -> list[tuple[str, Model]]:
+    """(source, model) of every model file, checked, the hub first, then by (order, type name)."""
+    from generator.models import declared
+    models = declared()
+    for _, model in models:
+        model.check()
+    names = [m.type_name for _, m in models]
     twice = sorted({name for name in names if names.count(name) > 1})
     if twice:
         raise ValueError(f"type(s) declared by more than one model: {', '.join(twice)}")
-    return sorted(models, key=lambda m: (not m.is_hub, m.order, m.type_name))
+    return sorted(models, key=lambda d: (not d[1].is_hub, d[1].order, d[1].type_name))
 
 
-def built_models(module) -> list[Model]:
-    """A model module's `build()`: one Model, or a list of them (a family such as chains of
-    several lengths, one line each)."""
-    built = module.build()
-    return list(built) if isinstance(built, (list, tuple)) else [built]
-
-
-def _symbol_names(model: Model) -> dict:
+def _accessors(model: Model) -> dict:
+    """symbol -> (C++ name, index) of every symbol an effector's functions receive."""
     names = {}
     for p in model.params:
         if p.shape == SCALAR:
-            names[p.value] = f"p.{p.name}"
+            names[p.value] = (f"p.{p.name}", ())
         elif p.shape == VECTOR3:
-            for i in range(3):
-                names[p.value[i]] = f"p.{p.name}({i})"
+            names.update({p.value[i]: (f"p.{p.name}", (i,)) for i in range(3)})
         else:
             for i in range(3):
                 for j in range(3):
-                    names.setdefault(p.value[i, j], f"p.{p.name}({i}, {j})")
+                    names.setdefault(p.value[i, j], (f"p.{p.name}", (i, j)))
     for i, c in enumerate(model.coordinates):
-        names[c.q] = f"q({i})"
-        names[c.u] = f"qDot({i})"
-    for i in range(3):
-        names[kane.OMEGA[i]] = f"omega_BN_B({i})"
-        names[kane.V_B[i]] = f"v_BN_B({i})"
+        names[c.q] = ("q", (i,))
+        names[c.u] = ("qDot", (i,))
+    names.update({kane.OMEGA[i]: ("omega_BN_B", (i,)) for i in range(3)})
+    names.update({kane.V_B[i]: ("v_BN_B", (i,)) for i in range(3)})
     return names
 
 
-def _arguments(model: Model) -> dict:
-    q = [c.q for c in model.coordinates]
-    u = [c.u for c in model.coordinates]
-    return {
-        "p": Argument("const Params&", "p", [s for p in model.params for s in sp.Matrix([p.value])]),
-        "q": Argument("const Coords&", "q", q),
-        "qDot": Argument("const Coords&", "qDot", u),
-        "v_BN_B": Argument("const Vec3<Scalar>&", "v_BN_B", list(kane.V_B)),
-        "omega_BN_B": Argument("const Vec3<Scalar>&", "omega_BN_B", list(kane.OMEGA)),
-    }
+def _carried(model: Model) -> dict:
+    """Argument.carries -> the symbols that argument brings (constants are added per function)."""
+    return {"params": {s for p in model.params for s in sp.Matrix([p.value])},
+            "coordinates": {c.q for c in model.coordinates},
+            "rates": {c.u for c in model.coordinates},
+            "v_BN_B": set(kane.V_B), "omega_BN_B": set(kane.OMEGA)}
 
 
-def _entries(name: str, matrix, symmetric: bool):
-    """(C++ lvalue, expression, mirror lvalue or None) for each entry to compute. A scalar
-    expression is a Scalar field; a matrix is an Eigen member indexed per entry."""
-    if not isinstance(matrix, sp.MatrixBase):
-        yield f"out->{name}", matrix, None
+def _checked(fn: spec.Function, field: spec.Field, source: dict, sizes: dict):
+    if field.name not in source:
+        raise ValueError(f"{fn.name}: the derivation's {fn.source} has no {field.name} "
+                         f"(it has {', '.join(source)}): rename one to match generator/spec.py")
+    value = source[field.name]
+    shape = value.shape if isinstance(value, sp.MatrixBase) else (1, 1)
+    expected = field.shape.bind(sizes)
+    if shape != (expected.rows, expected.cols):
+        raise ValueError(f"{fn.name}: {field.name} is {shape[0]} x {shape[1]}, generator/spec.py "
+                         f"declares {expected.rows} x {expected.cols}")
+    return value
+
+
+def _entries(field: spec.Field, value):
+    """(index, expression, mirror index or None) of each entry to compute: () for a scalar,
+    (i,) for a column, (i, j) otherwise; a symmetric field on and above its diagonal."""
+    if not isinstance(value, sp.MatrixBase):
+        yield (), value, None
         return
-    rows, cols = matrix.shape
+    rows, cols = value.shape
     for i in range(rows):
         for j in range(cols):
-            if symmetric and j < i:
+            if field.symmetric and j < i:
                 continue
-            if cols == 1:
-                lhs = f"out->{name}({i})"
-            else:
-                lhs = f"out->{name}({i}, {j})"
-            mirror = f"out->{name}({j}, {i})" if symmetric and i != j else None
-            yield lhs, matrix[i, j], mirror
+            mirror = (j, i) if field.symmetric and i != j else None
+            yield ((i,) if cols == 1 else (i, j)), value[i, j], mirror
 
 
-def _emit(name, doc, outputs, symmetric, args, arg_order, printer, out_type, transposes=None,
-          pool=None):
-    """One function: joint CSE of every output, then assignments in declaration order.
-
-    `symmetric` outputs are computed on and above the diagonal and mirrored; each entry of
-    `transposes` ({"C": "B"}) is filled as the transpose of another output. With a constant
-    `pool`, parameter-only subexpressions are taken from the precomputed constants."""
+def _emit(fn: spec.Function, source: dict, sizes: dict, accessors: dict, carried: dict,
+          pool: ConstantPool) -> Body:
+    """One function: joint CSE of every output entry, assignments in field order, then the
+    mirrors of symmetric fields and the transposed fields."""
     started = time.perf_counter()
-    entries = [e for out_name, matrix in outputs.items()
-               for e in _entries(out_name, matrix, out_name in symmetric)]
-    nonzero = [expr for _, expr, _ in entries if expr != 0]
-    if pool is not None:
+    fields = [f for f in fn.output.fields if not f.transpose_of]
+    entries = [(f.name, index, expr, mirror) for f in fields
+               for index, expr, mirror in _entries(f, _checked(fn, f, source, sizes))]
+    nonzero = [expr for _, _, expr, _ in entries if expr != 0]
+    names = dict(accessors)
+    if fn.hoists:
         nonzero = [pool.hoist(e) for e in nonzero]
-        printer.name_constants(pool.symbols)
+        names.update({s: ("k.c", (i,)) for i, s in enumerate(pool.symbols)})
+    printer = ScalarPrinter(names)
     replacements, reduced = sp.cse(nonzero, symbols=sp.numbered_symbols("tmp"), order="canonical")
-    used = set().union(*(e.free_symbols for e in nonzero)) if nonzero else set()
-    fn = Function(name, doc, ", ".join(
-        [args[a].declaration(used) for a in arg_order] + [f"{out_type}* out"]))
-    for sym, expr in replacements:
-        fn.body.append(f"const Scalar {sym} = {printer.doprint(expr)};")
+    used = set().union(*(e.free_symbols for e in nonzero))
+    carried = dict(carried, constants=set(pool.symbols))
     reduced_iter = iter(reduced)
-    mirrors = []
-    for lhs, expr, mirror in entries:
-        if expr != 0 and pool is not None:
-            expr = pool.hoist(expr)
-        value = printer.doprint(next(reduced_iter)) if expr != 0 else "Scalar(0)"
-        fn.body.append(f"{lhs} = {value};")
-        if mirror:
-            mirrors.append(f"{mirror} = {lhs};")
-    fn.body.extend(mirrors)
-    for target, source in (transposes or {}).items():
-        rows, cols = outputs[source].shape
-        fn.body.extend(f"out->{target}({j}, {i}) = out->{source}({i}, {j});"
-                       for i in range(rows) for j in range(cols))
-    fn.ops = int(sum(sp.count_ops(e) for _, e in replacements) + sum(sp.count_ops(e) for e in reduced))
-    fn.temporaries = len(replacements)
-    log.info("  %-28s %-18s ops %5d  temporaries %4d  (%.2f s)", "", name, fn.ops,
-             fn.temporaries, time.perf_counter() - started)
-    return fn
+    assignments = tuple((name, index, printer.doprint(next(reduced_iter) if expr != 0 else expr))
+                        for name, index, expr, _ in entries)
+    copies = [(name, mirror, name, index) for name, index, _, mirror in entries if mirror]
+    for f in fn.output.fields:
+        if f.transpose_of:
+            rows, cols = source[f.transpose_of].shape
+            copies += [(f.name, (j, i), f.transpose_of, (i, j))
+                       for i in range(rows) for j in range(cols)]
+    body = Body(
+        temporaries=tuple((str(sym), printer.doprint(expr)) for sym, expr in replacements),
+        assignments=assignments, copies=tuple(copies),
+        unused=frozenset(a for a in fn.inputs if not carried[spec.ARGUMENTS[a].carries] & used),
+        ops=int(sum(sp.count_ops(e) for _, e in replacements) + sum(sp.count_ops(e) for e in reduced)))
+    log.info("  %-28s %-18s ops %5d  temporaries %4d  (%.2f s)", "", fn.name, body.ops,
+             len(body.temporaries), time.perf_counter() - started)
+    return body
 
 
-def _render_model(env, model: Model, derivation: kane.Derivation) -> str:
-    printer = ScalarPrinter(_symbol_names(model))
-    args = _arguments(model)
+def _stage(fn: spec.Function) -> int:
+    return 1 if fn.output is spec.CONSTANTS else 0 if fn.hoists else 2
+
+
+def _bodies(model: Model, derivation: kane.Derivation) -> tuple[dict, int]:
+    """{function name: Body} and the number of constants. The functions that hoist go first, so
+    that precompute (emitted next) computes every constant they took."""
     pool = ConstantPool({s for p in model.params for s in sp.Matrix([p.value])})
-    args["k"] = Argument("const Constants&", "k", lambda: pool.symbols)
-    hot = ["p", "k", "q", "qDot", "omega_BN_B"]
-    n = len(model.coordinates)
-    functions = [
-        _emit("kaneTerms",
-              "Kane's equations of this effector's bodies: M x = f with x = [rDDot_BN_B; "
-              "omegaDot_BN_B; qDDot]; gravity excluded (it shifts rDDot uniformly).",
-              derivation.kane_terms, {"M_hh", "M_qq"}, args, hot, printer,
-              f"KaneTerms<Scalar, {n}>", pool=pool),
-    ]
     reduced = kane.eliminate_scalar_coordinate(derivation.kane_terms)
-    if reduced is not None:
-        functions.append(_emit(
-            "backSubstitution",
-            "Kane terms with this effector's coordinate eliminated (a division by the scalar "
-            "M_qq): qDDot = ab * [rDDot_BN_B; omegaDot_BN_B] + c, and the contributions to the "
-            "hub's A, B, C, D, vecTrans, vecRot.",
-            reduced, {"A", "D"}, args, hot, printer, f"BackSubTerms<Scalar, {n}>",
-            transposes={"C": "B"}, pool=pool))
-    functions.append(_emit(
-        "firstMoment", "Mass and first moment about B: what the center of mass needs (gravity).",
-        {"mass": derivation.mass_properties["mass"],
-         "firstMoment_B": derivation.mass_properties["firstMoment_B"]},
-        set(), args, ["p", "k", "q"], printer, "FirstMoment<Scalar>", pool=pool))
-    functions.insert(0, _emit(
-        "precompute", "Parameter-only subexpressions of the functions that take `k`.",
-        {"c": pool.values()}, set(), args, ["p"], printer, "Constants"))
-    functions += [
-        _emit("massProperties", "Mass, first moment and inertia about B with their B-frame rates.",
-              derivation.mass_properties, {"I_B", "IPrime_B"}, args, ["p", "q", "qDot"],
-              printer, "MassProperties<Scalar>"),
-        _emit("energyMomentum",
-              "Kinetic and potential energy, linear momentum and angular momentum about B.",
-              derivation.energy_momentum, set(), args, ["p", "q", "qDot", "v_BN_B", "omega_BN_B"],
-              printer, "EnergyMomentum<Scalar>"),
-    ]
-    params = [{"name": p.name, "type": _CPP_TYPES[p.shape], "zero": _CPP_ZERO[p.shape],
-               "rule": p.rule, "role": p.role, "doc": p.doc} for p in model.params]
-    return env.get_template("effector.h.j2").render(
-        model=model, class_name=class_name(model.type_name), num_coords=n, params=params,
-        coordinates=model.coordinates, functions=functions, num_constants=len(pool.symbols),
-        numeric_back_substitution=reduced is None)
+    sources = {"kane_terms": derivation.kane_terms, "back_substitution": reduced,
+               "mass_properties": derivation.mass_properties,
+               "energy_momentum": derivation.energy_momentum}
+    sizes = {spec.N: len(model.coordinates)}
+    accessors, carried = _accessors(model), _carried(model)
+    bodies = {}
+    for fn in sorted(spec.FUNCTIONS, key=_stage):
+        if fn.output is spec.CONSTANTS:
+            sources["constants"] = {"c": pool.values()}
+            sizes[spec.K] = len(pool.symbols)
+        if sources[fn.source] is None:
+            bodies[fn.name] = Body(numeric=True)
+        else:
+            bodies[fn.name] = _emit(fn, sources[fn.source], sizes, accessors, carried, pool)
+    return bodies, len(pool.symbols)
 
 
 def environment() -> jinja2.Environment:
-    return jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
-                              undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
-                              trim_blocks=True, lstrip_blocks=True)
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
+                             undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
+                             trim_blocks=True, lstrip_blocks=True)
+    env.globals.update(spec=spec, class_name=class_name)
+    return env
 
 
-def generate(models: list[Model] | None = None) -> dict[str, str]:
-    """Pure function: models -> {path relative to generated/: file text}."""
+def generate(models: list[tuple[str, Model]] | None = None) -> dict[str, str]:
+    """Pure function: (source, model) pairs -> {path relative to generated/: file text}."""
     models = load_models() if models is None else models
     env = environment()
     files = {}
-    for model in models:
+    for source, model in models:
         started = time.perf_counter()
         derivation = kane.derive(model)
         log.info("%-28s derived in %.2f s", model.type_name, time.perf_counter() - started)
-        files[f"{HEADER_DIR}/{model.type_name}.h"] = _render_model(env, model, derivation)
-    hub = [m for m in models if m.is_hub]
-    effectors = [m for m in models if not m.is_hub]
+        bodies, num_constants = _bodies(model, derivation)
+        files[f"{HEADER_DIR}/{model.type_name}.h"] = env.get_template("effector.h.j2").render(
+            model=model, source=source, bodies=bodies,
+            sizes={spec.N: len(model.coordinates), spec.K: num_constants})
+    hub = [m for _, m in models if m.is_hub]
     if len(hub) != 1:
         raise ValueError(f"exactly one hub model is required, found {len(hub)}")
     files[f"{HEADER_DIR}/common.h"] = env.get_template("common.h.j2").render()
     files[f"{HEADER_DIR}/registry.h"] = env.get_template("registry.h.j2").render(
-        hub=hub[0], effectors=effectors, class_name=class_name)
+        hub=hub[0], effectors=[m for _, m in models if not m.is_hub])
     return dict(sorted(files.items()))

@@ -4,6 +4,7 @@ SymPy's CXX17 printer writes double literals (1.0/3.0), std::pow(x, 2) and M_PI;
 template those silently promote float code to double and cost a library call. This subclass casts
 every literal to Scalar, expands small integer powers into products, maps symbols to accessors
 and calls math functions unqualified, so that any Scalar type with its own sin/cos/sqrt works.
+Symbols print as the C++ names the caller gives (CSE temporaries, which have none, by name).
 """
 from __future__ import annotations
 
@@ -16,20 +17,23 @@ class ScalarPrinter(CXX17CodePrinter):
     # lookup finds those of other scalar types (Eigen's AutoDiffScalar, SIMD batches).
     _ns = ""
 
-    def __init__(self, names: dict[sp.Symbol, str]):
+    def __init__(self, names: dict):
+        """names: symbol -> (C++ name, index), the index () for a scalar, (i,) or (i, j) for an
+        entry of an Eigen vector or matrix."""
         super().__init__()
         self._names = names
 
-    def name_constants(self, symbols):
-        """Precomputed constants k_i live in `k.c(i)`."""
-        for s in symbols:
-            self._names.setdefault(s, f"k.c({s.name[2:]})")
-
     def _print_Symbol(self, expr):
-        return self._names.get(expr, expr.name)
+        if expr not in self._names:
+            return expr.name
+        name, index = self._names[expr]
+        return f"{name}({', '.join(map(str, index))})" if index else name
 
     def _print_Integer(self, expr):
         return f"Scalar({int(expr)})"
+
+    # SymPy's CodePrinter prints zero as a bare 0 (an int, which would not convert to every Scalar).
+    _print_Zero = _print_Integer
 
     def _print_Rational(self, expr):
         return f"(Scalar({expr.p}) / Scalar({expr.q}))"

@@ -70,7 +70,7 @@ def test_chain_of_two_is_the_dual_hinged_rigid_body():
 
 
 def test_a_model_file_may_build_a_family_of_types():
-    models = [m for m in codegen.load_models() if m.source.endswith("hinged_rigid_body_chain.py")]
+    models = [m for source, m in codegen.load_models() if source.endswith("hinged_rigid_body_chain.py")]
     assert [m.type_name for m in models] == [f"hinged_rigid_body_chain_{n}"
                                              for n in hinged_rigid_body_chain.LENGTHS]
     for n, m in zip(hinged_rigid_body_chain.LENGTHS, models):
