@@ -15,3 +15,10 @@ add_test(NAME install.example
     -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/one_panel.json
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_build_example.cmake)
 set_tests_properties(install.example PROPERTIES TIMEOUT 600 RESOURCE_LOCK build_tree)
+
+# backsub's own targets get -Werror; an add_subdirectory consumer does not (nor its code).
+add_test(NAME install.warnings_as_errors
+  COMMAND ${CMAKE_COMMAND} "-DOPTIONS=$<TARGET_PROPERTY:backsub,COMPILE_OPTIONS>"
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/warnings
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/warnings_as_errors.cmake)
+set_tests_properties(install.warnings_as_errors PROPERTIES TIMEOUT 300)
