@@ -1,10 +1,10 @@
-"""Prints the largest relative differences per system recorded by test_generic_kanes_method.py."""
+"""Prints the largest relative differences per system recorded by the oracle comparisons."""
 
 
 def pytest_terminal_summary(terminalreporter):
     import sys
-    mb = sys.modules.get("model_bridge")
-    report = getattr(mb, "REPORT", None)
+    common = sys.modules.get("oracle_common")
+    report = getattr(common, "REPORT", None)
     if not report:
         return
     terminalreporter.section("oracle: largest relative differences (runtime vs SymPy)")

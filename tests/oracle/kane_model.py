@@ -6,10 +6,9 @@ method, with every parameter and state a symbol, then lambdified to mpmath so th
 round-off (about 1e-30) is negligible next to the double-precision code under test.
 
 Conventions (SPEC sections 1-3):
-- Coordinates q: r_BN_N (3), MRP sigma_BN (3), theta_i, rho_j.  The N->B orientation is set from
-  the quaternion that corresponds to the MRP (beta0 = (1-s.s)/(1+s.s), beta = 2 s/(1+s.s)), with
-  SymPy's own quaternion convention (checked in check_sympy_conventions), so the MRP -> DCM map is
-  not the SPEC formula typed again.
+- Coordinates q: r_BN_N (3), MRP sigma_BN (3), theta_i, rho_j.  The hub's frames, points and
+  kinematic equations are sympy_hub.py's (shared with model_bridge.py; the N->B orientation from
+  the MRP's quaternion, with SymPy's own quaternion convention, checked in check_sympy_conventions).
 - Speeds u: u1..u3 = inertial velocity of B in N components, u4..u6 = omega_BN_B in B components,
   then theta_dot_i (hinged first), then rho_dot_j.  Kane's M u' = f therefore has
   u' = [d/dt v_BN_N (N components); omegaDot_BN_B; qDDot].
@@ -21,20 +20,19 @@ import mpmath
 import sympy as sp
 from sympy.physics.mechanics import (KanesMethod, Particle, Point, ReferenceFrame, RigidBody,
                                      dynamicsymbols, inertia, kinetic_energy, angular_momentum)
+from sympy_hub import Hub, vec
 from sympy.physics.vector import Vector, express
 
 mpmath.mp.dps = 40
 
 
-def _vec(frame, comps):
-    return comps[0] * frame.x + comps[1] * frame.y + comps[2] * frame.z
 
 
 def _cm(body):
     return body.point if isinstance(body, Particle) else body.masscenter
 
 
-def _sym_vec(name):
+def _symvec(name):
     return sp.Matrix(sp.symbols(f"{name}_0:3"))
 
 
@@ -78,38 +76,29 @@ class KaneModel:
             return sym
 
         m_hub = par(sp.Symbol("m_hub"), lambda d: d["hub"]["mass"])
-        r_BcB = _sym_vec("r_BcB")
+        r_BcB = _symvec("r_BcB")
         for i in range(3):
             par(r_BcB[i], lambda d, i=i: d["hub"]["r_BcB_B"][i])
         I_hub, I_hub_syms = _sym_inertia("I_hub")
         for sym, (a, b) in zip(I_hub_syms, [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (2, 0)]):
             par(sym, lambda d, a=a, b=b: d["hub"]["I_Bc_B"][a][b])
-        F_B = _sym_vec("F_B")
-        L_B = _sym_vec("L_B")
+        F_B = _symvec("F_B")
+        L_B = _symvec("L_B")
         for i in range(3):
             par(F_B[i], lambda d, i=i: d["external"]["force_B"][i])
             par(L_B[i], lambda d, i=i: d["external"]["torque_B"][i])
 
         # ---- frames and points of the hub
-        N = ReferenceFrame("N")
-        B = ReferenceFrame("B")
-        ss = s[0] ** 2 + s[1] ** 2 + s[2] ** 2
-        beta = (sp.expand((1 - ss)), 2 * s[0], 2 * s[1], 2 * s[2])
-        B.orient_quaternion(N, tuple(b / (1 + ss) for b in beta))
-        B.set_ang_vel(N, _vec(B, uw))  # after orienting (orienting overwrites it)
-        O = Point("O")
-        O.set_vel(N, 0)
-        Bp = Point("B")
-        Bp.set_pos(O, _vec(N, r))
-        Bp.set_vel(N, _vec(N, uv))
+        hub_frames = Hub(r, s, uv, uw)
+        N, B, O, Bp = hub_frames.N, hub_frames.B, hub_frames.O, hub_frames.point
         Bc = Point("Bc")
-        Bc.set_pos(Bp, _vec(B, r_BcB))
+        Bc.set_pos(Bp, vec(B, r_BcB))
         Bc.set_vel(N, Bp.vel(N) + (B.ang_vel_in(N) ^ Bc.pos_from(Bp)))
         hub = RigidBody("hub", Bc, B, m_hub,
                         (inertia(B, I_hub[0, 0], I_hub[1, 1], I_hub[2, 2], I_hub[0, 1], I_hub[1, 2],
                                  I_hub[2, 0]), Bc))
         bodies = [hub]
-        loads = [(Bp, _vec(B, F_B)), (B, _vec(B, L_B))]
+        loads = [(Bp, vec(B, F_B)), (B, vec(B, L_B))]
         springs = []  # potential energy terms
         self.frames = {"N": N, "B": B}
         self.points = {"O": O, "B": Bp}
@@ -121,7 +110,7 @@ class KaneModel:
             dd = par(sp.Symbol(f"d_S{i}"), lambda d, key=key, i=i: d[key][i]["d"])
             kk = par(sp.Symbol(f"k_S{i}"), lambda d, key=key, i=i: d[key][i]["k"])
             cc = par(sp.Symbol(f"c_S{i}"), lambda d, key=key, i=i: d[key][i]["c"])
-            r_HB = _sym_vec(f"r_HB{i}")
+            r_HB = _symvec(f"r_HB{i}")
             dcm_HB = _sym_mat(f"dcm_HB{i}")
             for a in range(3):
                 par(r_HB[a], lambda d, key=key, i=i, a=a: d[key][i]["r_HB_B"][a])
@@ -141,7 +130,7 @@ class KaneModel:
             S.orient_axis(H, H.y, th[i])  # right-handed rotation by theta about h2
             S.set_ang_vel(H, ue[i] * H.y)
             Hp = Point(f"H{i}")
-            Hp.set_pos(Bp, _vec(B, r_HB))
+            Hp.set_pos(Bp, vec(B, r_HB))
             Hp.set_vel(N, Bp.vel(N) + (B.ang_vel_in(N) ^ Hp.pos_from(Bp)))
             Sc = Point(f"Sc{i}")
             Sc.set_pos(Hp, -dd * S.x)
@@ -163,30 +152,26 @@ class KaneModel:
             m = par(sp.Symbol(f"m_P{j}"), lambda d, key=key, j=j: d[key][j]["mass"])
             kk = par(sp.Symbol(f"k_P{j}"), lambda d, key=key, j=j: d[key][j]["k"])
             cc = par(sp.Symbol(f"c_P{j}"), lambda d, key=key, j=j: d[key][j]["c"])
-            r_PB = _sym_vec(f"r_PB{j}")
-            p_hat = _sym_vec(f"p_hat{j}")
+            r_PB = _symvec(f"r_PB{j}")
+            p_hat = _symvec(f"p_hat{j}")
             for a in range(3):
                 par(r_PB[a], lambda d, key=key, j=j, a=a: d[key][j]["r_PB_B"][a])
                 par(p_hat[a], lambda d, key=key, j=j, a=a: d[key][j]["p_hat_B"][a])
             rho, urho = rh[j], ue[n_hinged + j]
             P = Point(f"P{j}")  # equilibrium point, fixed in B
-            P.set_pos(Bp, _vec(B, r_PB))
+            P.set_pos(Bp, vec(B, r_PB))
             P.set_vel(N, Bp.vel(N) + (B.ang_vel_in(N) ^ P.pos_from(Bp)))
             Pc = Point(f"Pc{j}")
-            Pc.set_pos(P, rho * _vec(B, p_hat))
-            Pc.set_vel(N, P.vel(N) + urho * _vec(B, p_hat) + (B.ang_vel_in(N) ^ Pc.pos_from(P)))
+            Pc.set_pos(P, rho * vec(B, p_hat))
+            Pc.set_vel(N, P.vel(N) + urho * vec(B, p_hat) + (B.ang_vel_in(N) ^ Pc.pos_from(P)))
             bodies.append(Particle(f"slosh{j}", Pc, m))
-            force = (-kk * rho - cc * urho) * _vec(B, p_hat)
+            force = (-kk * rho - cc * urho) * vec(B, p_hat)
             loads += [(Pc, force), (P, -force)]  # reaction on the hub along the same line
             springs.append(kk * rho ** 2 / 2)
             self.points[f"Pc{j}"] = Pc
 
         # ---- kinematic differential equations (MRP kinematics for the attitude)
-        sv = sp.Matrix(s)
-        skew = sp.Matrix([[0, -s[2], s[1]], [s[2], 0, -s[0]], [-s[1], s[0], 0]])
-        sdot = ((1 - ss) * sp.eye(3) + 2 * skew + 2 * sv * sv.T) * sp.Matrix(uw) / 4
-        kd = [r[i].diff(t) - uv[i] for i in range(3)]
-        kd += [s[i].diff(t) - sdot[i] for i in range(3)]
+        kd = hub_frames.kinematic_equations()
         kd += [c.diff(t) - ue[i] for i, c in enumerate(th + rh)]
 
         kane = KanesMethod(N, q_ind=q, u_ind=u, kd_eqs=kd)
@@ -210,7 +195,7 @@ class KaneModel:
         def ncomp(v):
             return sp.Matrix([express(v, N).dot(e) for e in (N.x, N.y, N.z)])
 
-        H_O_N, H_C_N, r_CN_N, v_CN_N = ncomp(H_O), ncomp(H_C), ncomp(r_CO), ncomp(v_C)
+        H_O_N, H_C_N, r_CN_N = ncomp(H_O), ncomp(H_C), ncomp(r_CO)
         H_orb_N = ncomp(r_CO ^ (m_tot * v_C))
         self.derive_seconds_total = time.perf_counter() - t0
 

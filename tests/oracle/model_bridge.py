@@ -55,8 +55,6 @@ inertia transformations assume orthonormality, so the oracle's own error is abou
 still far below the 1e-12 tolerance.
 """
 
-import importlib
-import pkgutil
 import sys
 import time
 import types
@@ -68,8 +66,11 @@ import sympy as sp
 from sympy.core.function import AppliedUndef
 from sympy.physics.mechanics import (KanesMethod, Particle, Point, ReferenceFrame, RigidBody,
                                      dynamicsymbols)
+from sympy_hub import Hub, vec
 from sympy.physics.vector import Dyadic, Vector, express
 import sympy.physics.mechanics.kane as _kane_module
+
+from oracle_common import nonzero, random_inertia, random_rotation, random_unit, to_list
 
 mpmath.mp.dps = 40
 
@@ -104,10 +105,6 @@ if not getattr(_kane_module.msubs, "fast_msubs", False):
 
 REPO = Path(__file__).resolve().parents[2]
 
-# (system, quantity) -> largest relative difference seen; conftest.py prints it after the run.
-REPORT = {}
-
-
 # ------------------------------------------------------------------ model files
 def _bare_generator_package(repo=REPO):
     """Make `import generator.model` / `generator.models.X` work without running
@@ -125,73 +122,23 @@ def _bare_generator_package(repo=REPO):
 
 
 def load_models(repo=REPO):
-    """{type_name: build function} for every model file under generator/models, hub included."""
+    """{type_name: build function} for every model file under generator/models, hub included
+    (found as the generator finds them, by generator.models.declared)."""
     _bare_generator_package(repo)
-    import generator.models as package
+    from generator.models import declared
     builders = {}
-    for info in sorted(pkgutil.iter_modules(package.__path__), key=lambda i: i.name):
-        module = importlib.import_module(f"generator.models.{info.name}")
-        for index, model in enumerate(_built(module)):
-            if model.type_name in builders:
-                raise RuntimeError(f"two model declarations name type {model.type_name}")
-            builders[model.type_name] = _builder(module, index, model.type_name)
+    for _, model in declared():
+        if model.type_name in builders:
+            raise RuntimeError(f"two model declarations name type {model.type_name}")
+        # Nothing here changes a Model (systems substitute into copies of its expressions).
+        builders[model.type_name] = lambda model=model: model
     engine = [m for m in ("generator.kane", "generator.codegen", "generator.printer")
               if m in sys.modules]
     assert not engine, f"the oracle must not load the generator's engine: {engine}"
     return builders
 
 
-def _built(module):
-    """A model file's build(): one Model, or a list of them (a family, e.g. chain lengths)."""
-    built = module.build()
-    return list(built) if isinstance(built, (list, tuple)) else [built]
-
-
-def _builder(module, index, type_name):
-    """A function returning a fresh Model of one type of a model file."""
-    def build():
-        model = _built(module)[index]
-        assert model.type_name == type_name, (model.type_name, type_name)
-        return model
-    return build
-
-
 # ------------------------------------------------------------------ random valid values
-def random_rotation(rng):
-    """Random proper rotation (QR of a Gaussian matrix, det fixed to +1)."""
-    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
-    q = q @ np.diag(np.sign(np.diag(r)))
-    if np.linalg.det(q) < 0:
-        q[:, 0] = -q[:, 0]
-    return q
-
-
-def random_inertia(rng, lo, hi):
-    """SPD inertia satisfying the triangle inequality strictly: principal moments from positive
-    second moments (Ixx = Syy + Szz, ...) in [lo/2, hi/2], rotated to a random frame; exactly
-    symmetric."""
-    s = rng.uniform(lo / 2, hi / 2, size=3)
-    principal = np.array([s[1] + s[2], s[0] + s[2], s[0] + s[1]])
-    R = random_rotation(rng)
-    I = R @ np.diag(principal) @ R.T
-    return (I + I.T) / 2
-
-
-def nonzero(rng, lo, hi):
-    """Uniform in [-hi, -lo] U [lo, hi]."""
-    return float(rng.choice([-1.0, 1.0]) * rng.uniform(lo, hi))
-
-
-def random_unit(rng):
-    v = rng.normal(size=3)
-    return v / np.linalg.norm(v)
-
-
-def to_list(a):
-    a = np.asarray(a, dtype=float)
-    return float(a) if a.ndim == 0 else [to_list(x) for x in a]
-
-
 # Plausible magnitudes (a hub of 500-1000 kg with appendages of 5-100 kg) so that the mass matrix
 # is well conditioned (the test asserts cond(M) * 1e-15 < 1e-12).
 EFFECTOR_RANGES = {
@@ -294,8 +241,6 @@ class _Frame(ReferenceFrame):
         return Vector([(sp.Matrix([w[2, 1], w[0, 2], w[1, 0]]), otherframe)])
 
 
-def _vec(frame, comps):
-    return comps[0] * frame.x + comps[1] * frame.y + comps[2] * frame.z
 
 
 def _dyadic(frame, I):
@@ -430,17 +375,8 @@ class KaneSystem:
         self.load_syms = list(F_B) + list(L_B)
 
         # ---- hub frame and points
-        N = ReferenceFrame("N")
-        B = ReferenceFrame("B")
-        ss = s[0] ** 2 + s[1] ** 2 + s[2] ** 2
-        beta = (sp.expand(1 - ss), 2 * s[0], 2 * s[1], 2 * s[2])
-        B.orient_quaternion(N, tuple(b / (1 + ss) for b in beta))
-        B.set_ang_vel(N, _vec(B, uw))  # after orienting (orienting overwrites it)
-        O = Point("O")
-        O.set_vel(N, 0)
-        Bp = Point("B")
-        Bp.set_pos(O, _vec(N, r))
-        Bp.set_vel(N, _vec(N, uv))
+        hub_frames = Hub(r, s, uv, uw)
+        N, B, O, Bp = hub_frames.N, hub_frames.B, hub_frames.O, hub_frames.point
         self.N, self.B, self.O = N, B, O
 
         # qDot -> u for everything but the attitude (positions and orientations relative to B
@@ -458,7 +394,7 @@ class KaneSystem:
             for body in inst.model.bodies:
                 bodies.append(self._body(inst, body, N, B, O, Bp))
                 self.body_info.append((inst.key, body.name, bodies[-1]))
-        loads = [(Bp, _vec(B, F_B)), (B, _vec(B, L_B))]
+        loads = [(Bp, vec(B, F_B)), (B, vec(B, L_B))]
 
         # ---- internal torque pairs (add_torque): applied as what they are, a torque on the frame
         # `on` and its reaction on `against` (the hub by default), with SymPy deriving those
@@ -473,7 +409,7 @@ class KaneSystem:
                 against = B if torque.against is None else self._frame(
                     inst, torque.against.factors, torque.against.dcm_FB,
                     f"{inst.key}_torque{i}_against", B)
-                loads += [(on, _vec(B, T)), (against, -_vec(B, T))]
+                loads += [(on, vec(B, T)), (against, -vec(B, T))]
 
         # ---- internal loads as generalized forces on each instance's own coordinates
         Q = sp.zeros(len(u), 1)
@@ -491,11 +427,7 @@ class KaneSystem:
             assert not unknown, f"nonconservative force on an unknown coordinate: {unknown}"
 
         # ---- kinematic differential equations (MRP kinematics for the attitude)
-        sv = sp.Matrix(s)
-        skew = sp.Matrix([[0, -s[2], s[1]], [s[2], 0, -s[0]], [-s[1], s[0], 0]])
-        sdot = ((1 - ss) * sp.eye(3) + 2 * skew + 2 * sv * sv.T) * sp.Matrix(uw) / 4
-        kd = [r[i].diff(t) - uv[i] for i in range(3)]
-        kd += [s[i].diff(t) - sdot[i] for i in range(3)]
+        kd = hub_frames.kinematic_equations()
         kd += [qq.diff(t) - uu for inst in self.instances for qq, uu in zip(inst.q, inst.u)]
 
         kane = KanesMethod(N, q_ind=q, u_ind=u, kd_eqs=kd)
@@ -581,7 +513,7 @@ class KaneSystem:
         name = f"{inst.key}.{body.name}"
         F = self._frame(inst, body.factors, body.dcm_FB, name.replace(".", "_"), B)
         P = Point(name)
-        P.set_pos(Bp, _vec(B, inst.sub(body.r_B)))
+        P.set_pos(Bp, vec(B, inst.sub(body.r_B)))
         # Velocity: the time derivative of the position from the inertial origin, in N (SymPy
         # uses B's angular velocity u4..u6 for the B components), with qDot -> u, set explicitly.
         P.set_vel(N, P.pos_from(O).dt(N).subs(self.qdot_u))
