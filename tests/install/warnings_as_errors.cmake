@@ -1,13 +1,7 @@
 # cmake -P script: backsub's -Werror is its own. In the project's build (OPTIONS: the backsub
 # target's COMPILE_OPTIONS, evaluated by ctest) it is on; in a consumer's add_subdirectory build it
 # is off, and the consumer's own warning stays a warning.
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
-  set(run_output "${out}${err}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run.cmake)
 
 foreach(flag -Wall -Wextra -Werror)
   if(NOT "${OPTIONS}" MATCHES "(^|;)${flag}(;|$)")
@@ -23,8 +17,8 @@ if(NOT consumer_options MATCHES "-Wall" OR consumer_options MATCHES "-Werror")
   message(FATAL_ERROR "in a subdirectory build backsub should warn without -Werror: ${consumer_options}")
 endif()
 run(${CMAKE_COMMAND} --build "${WORK_DIR}" --target consumer)
-if(NOT run_output MATCHES "Wunused-variable")
-  message(FATAL_ERROR "the consumer's own warning was not reported, so this test proves nothing:\n${run_output}")
+if(NOT "${run_output}${run_errors}" MATCHES "Wunused-variable")
+  message(FATAL_ERROR "the consumer's own warning was not reported, so this test proves nothing:\n${run_output}${run_errors}")
 endif()
 if(EXISTS "${WORK_DIR}/backsub/runtime/libbacksub.a")
   message(FATAL_ERROR "building the consumer's objects built the backsub library (slow test)")
