@@ -17,7 +17,7 @@ import sympy as sp
 
 from generator import kane, spec
 from generator.constants import ConstantPool
-from generator.model import MATRIX3, SCALAR, VECTOR3, Model
+from generator.model import SCALAR, VECTOR3, Model
 from generator.printer import ScalarPrinter
 
 log = logging.getLogger("generator")

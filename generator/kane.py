@@ -35,13 +35,6 @@ class Derivation:
     energy_momentum: dict
 
 
-def _rate(expr: sp.Matrix, q: list, u: list) -> sp.Matrix:
-    """Time derivative seen from B of an expression in coordinates q with rates u."""
-    if not q:
-        return sp.zeros(*expr.shape)
-    return sum((sp.diff(expr, qi) * ui for qi, ui in zip(q, u)), sp.zeros(*expr.shape))
-
-
 def derive(model: Model) -> Derivation:
     q = [c.q for c in model.coordinates]
     u = [c.u for c in model.coordinates]
@@ -58,16 +51,16 @@ def derive(model: Model) -> Derivation:
 
     for body in model.bodies:
         r = body.r_B
-        r_prime = _rate(r, q, u)
+        r_prime = model.rate(r)
         J = r.jacobian(q) if n else sp.zeros(3, 0)
         V = sp.Matrix.hstack(sp.eye(3), -tilde(r), J)
-        a0 = _rate(r_prime, q, u) + 2 * OMEGA.cross(r_prime) + OMEGA.cross(OMEGA.cross(r))
+        a0 = model.rate(r_prime) + 2 * OMEGA.cross(r_prime) + OMEGA.cross(OMEGA.cross(r))
 
         omega_rel = body.omega_FB_B
         Wq = omega_rel.jacobian(u) if n else sp.zeros(3, 0)
         W = sp.Matrix.hstack(sp.zeros(3, 3), sp.eye(3), Wq)
         omega_body = OMEGA + omega_rel
-        alpha0 = _rate(omega_rel, q, u) + OMEGA.cross(omega_rel)
+        alpha0 = model.rate(omega_rel) + OMEGA.cross(omega_rel)
         I_c = body.dcm_FB.T * body.inertia_F * body.dcm_FB  # about the body's center, B components
 
         m = body.mass
@@ -105,9 +98,9 @@ def derive(model: Model) -> Derivation:
     mass_properties = {
         "mass": sp.sympify(mass),
         "firstMoment_B": first_moment,
-        "firstMomentPrime_B": _rate(first_moment, q, u),
+        "firstMomentPrime_B": model.rate(first_moment),
         "I_B": inertia_B,
-        "IPrime_B": _rate(inertia_B, q, u),
+        "IPrime_B": model.rate(inertia_B),
     }
     energy_momentum = {
         "kineticEnergy": sp.sympify(kinetic),
