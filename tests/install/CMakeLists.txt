@@ -17,3 +17,10 @@ add_test(NAME install.example
 # The add_subdirectory consumer compiles the whole library again: ~6.5 min of CPU since the
 # batch kernels (issue 12); the timeout only guards against a hang.
 set_tests_properties(install.example PROPERTIES TIMEOUT 1200 RESOURCE_LOCK build_tree)
+
+# backsub's own targets get -Werror; an add_subdirectory consumer does not (nor its code).
+add_test(NAME install.warnings_as_errors
+  COMMAND ${CMAKE_COMMAND} "-DOPTIONS=$<TARGET_PROPERTY:backsub,COMPILE_OPTIONS>"
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/warnings
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/warnings_as_errors.cmake)
+set_tests_properties(install.warnings_as_errors PROPERTIES TIMEOUT 300)
