@@ -1,21 +1,11 @@
-# Scenario loader unit tests (in process) and end-to-end tests of the `backsub` command.
-
-add_executable(backsub_scenario_tests test_scenario_loader.cpp test_scenario_generic.cpp
-                                      test_every_type_scenario.cpp test_scenario_docs.cpp
-                                      "${PROJECT_SOURCE_DIR}/apps/method_names.cpp")
-target_include_directories(backsub_scenario_tests PRIVATE "${PROJECT_SOURCE_DIR}/apps")
-target_link_libraries(backsub_scenario_tests PRIVATE backsub::backsub nlohmann_json::nlohmann_json
-                      GTest::gtest_main)
-target_compile_definitions(backsub_scenario_tests PRIVATE
-  BACKSUB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-backsub_strict_warnings(backsub_scenario_tests)
-gtest_discover_tests(backsub_scenario_tests TEST_PREFIX "scenario." PROPERTIES TIMEOUT 60)
+# End-to-end tests of the `backsub` command (the scenario loader's own tests are in tests/runtime).
 
 if(TARGET backsub_cli)
   add_executable(backsub_cli_tests cli_runner.cpp test_all_scenarios.cpp test_cli_bad_input.cpp
                                    test_cli_runs.cpp test_cli_reliability.cpp test_method_names.cpp
                                    "${PROJECT_SOURCE_DIR}/apps/method_names.cpp")
-  target_include_directories(backsub_cli_tests PRIVATE "${PROJECT_SOURCE_DIR}/apps")
+  target_include_directories(backsub_cli_tests PRIVATE "${PROJECT_SOURCE_DIR}/apps"
+                             "${PROJECT_SOURCE_DIR}/tests/support")
   target_link_libraries(backsub_cli_tests PRIVATE backsub::backsub nlohmann_json::nlohmann_json
                         GTest::gtest_main)
   target_compile_definitions(backsub_cli_tests PRIVATE

@@ -5,7 +5,7 @@ external force and torque) is built from ReferenceFrame/Point/RigidBody/Particle
 method, with every parameter and state a symbol, then lambdified to mpmath so that the oracle's own
 round-off (about 1e-30) is negligible next to the double-precision code under test.
 
-Conventions (SPEC sections 1-3):
+Conventions (docs/conventions.md):
 - Coordinates q: r_BN_N (3), MRP sigma_BN (3), theta_i, rho_j.  The hub's frames, points and
   kinematic equations are sympy_hub.py's (shared with model_bridge.py; the N->B orientation from
   the MRP's quaternion, with SymPy's own quaternion convention, checked in check_sympy_conventions).
@@ -179,7 +179,7 @@ class KaneModel:
         self.derive_seconds = time.perf_counter() - t0
         M, f = kane.mass_matrix, kane.forcing
 
-        # ---- energy and momentum (SPEC section 3), N components
+        # ---- energy and momentum (docs/conventions.md), N components
         ke = kinetic_energy(N, *bodies)
         pe = sum(springs, sp.S.Zero)
         H_O = angular_momentum(O, N, *bodies)

@@ -16,7 +16,7 @@ Nothing of the generator's engine (generator/kane.py, codegen.py, generated/) is
 model files are loaded through a bare `generator` package object, so generator/__init__.py (which
 imports the engine) never runs; load_models() asserts it.
 
-Conventions (SPEC sections 1-3, as in kane_model.py):
+Conventions (docs/conventions.md, as in kane_model.py):
 - q: r_BN_N (3), MRP sigma_BN (3), then every effector's coordinates; N->B orientation from the
   quaternion that corresponds to the MRP.
 - u: v_BN_N (N components), omega_BN_B (B components), then every coordinate's rate, in the
@@ -204,7 +204,7 @@ def random_coordinates(rng, model):
 
 
 def check_param_value(param, value, tol=1e-12):
-    """Raises AssertionError unless value satisfies param's rule (SPEC section 4)."""
+    """Raises AssertionError unless value satisfies param's rule (docs/scenario-format.md)."""
     v = np.asarray(value, dtype=float)
     expect = {"scalar": (), "vector3": (3,), "matrix3": (3, 3)}[param.shape]
     assert v.shape == expect, (param.name, v.shape)
@@ -539,7 +539,7 @@ class KaneSystem:
         return [mpmath.mpf(v) for v in vals]
 
     def evaluate(self, desc):
-        """Dict name -> mpmath matrix: M, f, dcm_BN and the diagnostics of SPEC section 3."""
+        """Dict name -> mpmath matrix: M, f, dcm_BN and the diagnostics of docs/conventions.md."""
         flat = self._func(*self.arg_values(desc))
         raw = {}
         for name, (rows, cols), start in self._layout:

@@ -98,7 +98,7 @@ def case(request, model, dump_exe):
 # ------------------------------------------------------------------ tests
 
 def test_description_is_valid(case):
-    """The random parameters satisfy SPEC's validity rules (so the comparison is meaningful)."""
+    """The random parameters satisfy the documented validity rules (docs/scenario-format.md) (so the comparison is meaningful)."""
     d = case.desc
     inertias = [np.array(d["hub"]["I_Bc_B"])] + [np.array(h["I_Sc_S"]) for h in d["hinged_rigid_bodies"]]
     for I in inertias:

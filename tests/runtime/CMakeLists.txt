@@ -44,3 +44,16 @@ target_compile_definitions(linearize_tests PRIVATE BACKSUB_SOURCE_DIR="${PROJECT
 add_test(NAME runtime.batch_kernel_isolation
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_kernel_isolation.sh
                  $<TARGET_OBJECTS:backsub_batch_avx2> backsub_xsimd_avx2)
+
+# The scenario loader, validator, writer and their documentation, in process.
+add_executable(backsub_scenario_tests test_scenario_loader.cpp test_scenario_generic.cpp
+                                      test_every_type_scenario.cpp test_scenario_docs.cpp
+                                      "${PROJECT_SOURCE_DIR}/apps/method_names.cpp")
+target_include_directories(backsub_scenario_tests PRIVATE "${PROJECT_SOURCE_DIR}/apps" ${BACKSUB_TEST_SUPPORT_DIR})
+target_link_libraries(backsub_scenario_tests PRIVATE backsub::backsub nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+target_compile_definitions(backsub_scenario_tests PRIVATE
+  BACKSUB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+backsub_strict_warnings(backsub_scenario_tests)
+gtest_discover_tests(backsub_scenario_tests TEST_PREFIX "scenario." PROPERTIES TIMEOUT 60)
+
