@@ -1,4 +1,6 @@
-"""python3 -m backsub plot HISTORY.csv -o RUN.png: the plots of a `backsub simulate --out` run."""
+"""python3 -m backsub plot HISTORY.csv -o RUN.png: the plots of a `backsub simulate --out` run.
+python3 -m backsub campaign CAMPAIGN.json --out RESULTS [--scheduler ADDRESS] [--workers N]
+[--batch-size B]: a Monte Carlo campaign (docs/campaign-format.md)."""
 
 import argparse
 import os
@@ -12,7 +14,17 @@ def main(argv=None):
                                        "coordinates, energy and momentum drift)")
     plot.add_argument("history", help="CSV written by `backsub simulate --out`")
     plot.add_argument("-o", "--out", required=True, help="image file (.png, .pdf, .svg)")
+    camp = sub.add_parser("campaign", help="run a Monte Carlo campaign on Dask (resumable)")
+    camp.add_argument("campaign", help="campaign file (docs/campaign-format.md)")
+    camp.add_argument("--out", required=True, help="results directory (created; resumed if present)")
+    camp.add_argument("--scheduler", help="address of a running Dask scheduler (default: a LocalCluster)")
+    camp.add_argument("--workers", type=int, help="LocalCluster worker processes (default: every core; "
+                                                  "0: in this process, without Dask)")
+    camp.add_argument("--batch-size", type=int, help="runs per task (default: the campaign's batch_size)")
+    camp.add_argument("--no-progress", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
+    if args.command == "campaign":
+        return _campaign(args)
 
     import matplotlib
     matplotlib.use("Agg")  # a file, no window
@@ -26,6 +38,34 @@ def main(argv=None):
     except (OSError, ValueError) as e:
         if os.path.exists(tmp):
             os.remove(tmp)
+        print(f"backsub: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+def _campaign(args):
+    from ._core import InputError
+    from .campaign import load_campaign
+    from ._campaign_run import run_campaign, _write_atomic
+    from ._campaign_report import plot_campaign, statistics_table
+    try:
+        if args.workers is not None and args.workers < 0:
+            raise InputError(f"--workers: must be >= 0, is {args.workers}")
+        if args.batch_size is not None and args.batch_size < 1:
+            raise InputError(f"--batch-size: must be >= 1, is {args.batch_size}")
+        c = load_campaign(args.campaign)
+        plots = c.doc.get("plots")
+        results = run_campaign(c, args.out, args.scheduler, args.workers, args.batch_size,
+                               progress=not args.no_progress)
+        print(statistics_table(results))
+        if plots:
+            path = os.path.join(args.out, "plots.png")
+            _write_atomic(path, lambda tmp: plot_campaign(results, tmp + ".png", plots.get("envelopes", ()),
+                                                          plots.get("histograms", ())) or
+                          os.replace(tmp + ".png", tmp))
+            print(f"plots       {path}")
+        print(f"results     {os.path.join(args.out, 'results.nc')}")
+    except (InputError, OSError, ValueError) as e:
         print(f"backsub: {e}", file=sys.stderr)
         return 2
     return 0

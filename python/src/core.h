@@ -1,13 +1,29 @@
 #pragma once
 // The backsub._core extension: a parsed scenario with its const model (System), simulation
-// histories whose arrays are views of C++ buffers (History), and the registry as data.
+// histories whose arrays are views of C++ buffers (History), batch rollouts of many Systems, and
+// the registry as data.
 
 #include <pybind11/pybind11.h>
+
+#include <memory>
+
+#include <backsub/model.h>
+#include <backsub/scenario.h>
 
 namespace backsub::python {
 namespace py = pybind11;
 
+// A validated scenario and the model built from it, shared read-only (also while the GIL is
+// released).
+struct System {
+  Scenario scenario;
+  std::shared_ptr<const Model> model;
+
+  explicit System(Scenario s) : scenario(std::move(s)), model(std::make_shared<Model>(buildModel(scenario))) {}
+};
+
 void bindRegistry(py::module_& m);
 void bindSystem(py::module_& m);
+void bindBatch(py::module_& m);  // after bindSystem
 
 }  // namespace backsub::python

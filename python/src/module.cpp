@@ -12,4 +12,5 @@ PYBIND11_MODULE(_core, m) {
       "(e.g. 'hinged_rigid_bodies[0].mass: must be > 0, is -1').";
   backsub::python::bindRegistry(m);
   backsub::python::bindSystem(m);
+  backsub::python::bindBatch(m);
 }

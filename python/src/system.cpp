@@ -25,13 +25,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-struct System {
-  Scenario scenario;
-  std::shared_ptr<const Model> model;
-
-  explicit System(Scenario s) : scenario(std::move(s)), model(std::make_shared<Model>(buildModel(scenario))) {}
-};
-
 // The run's outputs, row by row; History's arrays are views of these buffers.
 struct History {
   std::vector<double> t, states, diagnostics;

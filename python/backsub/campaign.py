@@ -1,0 +1,241 @@
+"""Monte Carlo campaign files (docs/campaign-format.md): the base scenario, the dispersions and the
+draw of one run's values, which depends only on (seed, run index).
+
+    c = load_campaign("campaign.json")
+    values = c.draw(17)           # {"hub.mass": 761.2, "hinged_rigid_bodies[3].dcm_HB": [[...]], ...}
+    system = c.system(17)         # the validated dispersed scenario (InputError names run and field)
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import re
+
+import numpy as np
+
+from . import _core
+from ._core import InputError
+
+DISTRIBUTIONS = ("normal", "uniform", "inertia", "rotation")
+_KEYS = {"scenario", "runs", "seed", "dispersions", "overrides", "on_invalid", "batch_size",
+         "retain", "plots"}
+_MAX_REDRAWS = 100
+
+
+def _index_paths(doc, path, where):
+    """Expands every [*] of `path` over the elements of the nominal document's arrays."""
+    m = re.search(r"\[\*\]", path)
+    if not m:
+        return [path]
+    head = path[:m.start()]
+    node = doc
+    for part in re.findall(r"[^.\[\]]+|\[\d+\]", head):
+        key = int(part[1:-1]) if part.startswith("[") else part
+        try:
+            node = node[key]
+        except (KeyError, IndexError, TypeError):
+            raise InputError(f"{where}: '{path}': no such object in the scenario") from None
+    if not isinstance(node, list):
+        raise InputError(f"{where}: '{path}': {head} is not a list")
+    out = []
+    for i in range(len(node)):
+        out += _index_paths(doc, f"{head}[{i}]{path[m.end():]}", where)
+    return out
+
+
+def _get(doc, path, where):
+    node = doc
+    for part in re.findall(r"[^.\[\]]+|\[\d+\]", path):
+        key = int(part[1:-1]) if part.startswith("[") else part
+        try:
+            node = node[key]
+        except (KeyError, IndexError, TypeError):
+            raise InputError(f"{where}: '{path}': no such field in the scenario") from None
+    return node
+
+
+def _axis_angle(axis, angle):
+    """Rotation matrix of `angle` about unit `axis` (Rodrigues)."""
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
+
+
+def mrp_to_dcm(s):
+    """[BN] of the MRP sigma_BN (docs/conventions.md)."""
+    s = np.asarray(s, float)
+    k = np.array([[0, -s[2], s[1]], [s[2], 0, -s[0]], [-s[1], s[0], 0]])
+    s2 = s @ s
+    return np.eye(3) + (8 * k @ k - 4 * (1 - s2) * k) / (1 + s2) ** 2
+
+
+def dcm_to_mrp(c):
+    """The MRP (|sigma| <= 1) of a DCM, through its quaternion (Shepperd's method)."""
+    tr = np.trace(c)
+    q2 = np.array([1 + tr, 1 + 2 * c[0, 0] - tr, 1 + 2 * c[1, 1] - tr, 1 + 2 * c[2, 2] - tr]) / 4
+    i = int(np.argmax(q2))
+    q = np.empty(4)
+    q[i] = np.sqrt(q2[i])
+    off = {0: (c[1, 2] - c[2, 1], c[2, 0] - c[0, 2], c[0, 1] - c[1, 0]),
+           1: (c[1, 2] - c[2, 1], c[0, 1] + c[1, 0], c[2, 0] + c[0, 2]),
+           2: (c[2, 0] - c[0, 2], c[0, 1] + c[1, 0], c[1, 2] + c[2, 1]),
+           3: (c[0, 1] - c[1, 0], c[2, 0] + c[0, 2], c[1, 2] + c[2, 1])}[i]
+    others = [j for j in range(4) if j != i]
+    for j, v in zip(others, off):
+        q[j] = v / (4 * q[i])
+    if q[0] < 0:
+        q = -q  # the short rotation: |sigma| <= 1
+    return q[1:] / (1 + q[0])
+
+
+class Dispersion:
+    """One entry of `dispersions`, expanded to concrete paths (no [*])."""
+
+    def __init__(self, spec, k, nominal):
+        self.where = f"dispersions[{k}]"
+        if not isinstance(spec, dict) or "path" not in spec or "distribution" not in spec:
+            raise InputError(f"{self.where}: must be an object with path and distribution")
+        self.path, self.dist = spec["path"], spec["distribution"]
+        if not isinstance(self.path, str):
+            raise InputError(f"{self.where}.path: must be a string")
+        where = f"{self.where} ({self.path})"
+        if self.dist not in DISTRIBUTIONS:
+            raise InputError(f"{where}.distribution: must be one of {', '.join(DISTRIBUTIONS)}, "
+                             f"is {self.dist!r}")
+        allowed = {"normal": {"sigma", "relative"}, "uniform": {"half_width", "relative"},
+                   "inertia": {"sigma", "relative", "angle"}, "rotation": {"angle"}}[self.dist]
+        for key in set(spec) - {"path", "distribution"}:
+            if key not in allowed:
+                raise InputError(f"{where}.{key}: not a parameter of a {self.dist} dispersion "
+                                 f"(expected {', '.join(sorted(allowed))})")
+        self.relative = spec.get("relative", False)
+        if not isinstance(self.relative, bool):
+            raise InputError(f"{where}.relative: must be true or false")
+        self.size = {"normal": "sigma", "uniform": "half_width", "inertia": "sigma",
+                     "rotation": "angle"}[self.dist]
+        for key in ("sigma", "half_width", "angle"):
+            if key in allowed and (key == self.size or key in spec):
+                v = spec.get(key, 0.0 if key == "angle" else None)
+                if not isinstance(v, (int, float)) or isinstance(v, bool) or not np.isfinite(v) or v < 0:
+                    raise InputError(f"{where}.{key}: must be a number >= 0")
+                setattr(self, key, float(v))
+        self.paths = _index_paths(nominal, self.path, where)
+        self.nominal = [np.asarray(_get(nominal, p, where), float) for p in self.paths]
+        shapes = {"inertia": [(3, 3)], "rotation": [(3, 3), (3,)]}.get(self.dist)
+        for p, v in zip(self.paths, self.nominal):
+            if shapes is not None and v.shape not in shapes:
+                raise InputError(f"{where}: '{p}': a {self.dist} dispersion needs a field of shape "
+                                 f"{' or '.join(map(str, shapes))}, has {v.shape}")
+
+    def draw(self, rng):
+        """[(path, value)]: the dispersed values, drawn in path order."""
+        return [(p, self._one(rng, x0)) for p, x0 in zip(self.paths, self.nominal)]
+
+    def _scale(self, rng, x0, size):
+        z = rng.standard_normal(np.shape(x0)) if self.dist != "uniform" else \
+            rng.uniform(-1.0, 1.0, np.shape(x0))
+        return x0 * (1 + size * z) if self.relative else x0 + size * z
+
+    def _random_rotation(self, rng, bound):
+        axis = rng.standard_normal(3)
+        axis /= np.linalg.norm(axis)  # uniform on the sphere
+        return _axis_angle(axis, rng.uniform(0.0, bound))
+
+    def _one(self, rng, x0):
+        if self.dist in ("normal", "uniform"):
+            return self._scale(rng, x0, getattr(self, self.size))
+        if self.dist == "inertia":
+            # Symmetric by construction: principal moments dispersed, principal axes rotated.
+            moments, axes = np.linalg.eigh(x0)
+            r = self._random_rotation(rng, self.angle) @ axes
+            m = self._scale(rng, moments, self.sigma)
+            return 0.5 * ((r * m) @ r.T + ((r * m) @ r.T).T)
+        delta = self._random_rotation(rng, self.angle)
+        if x0.shape == (3,):  # an MRP: rotate the attitude, stay on the short set
+            return dcm_to_mrp(delta @ mrp_to_dcm(x0))
+        return delta @ x0
+
+
+class Campaign:
+    def __init__(self, doc, source="<campaign>", base_dir="."):
+        if not isinstance(doc, dict):
+            raise InputError(f"{source}: must be a JSON object")
+        for key in doc:
+            if key not in _KEYS:
+                raise InputError(f"{source}: {key}: unknown member (expected {', '.join(sorted(_KEYS))})")
+        self.doc, self.source = doc, source
+        for key in ("scenario", "runs"):
+            if key not in doc:
+                raise InputError(f"{source}: {key}: required")
+        scenario = doc["scenario"]
+        if isinstance(scenario, str):
+            path = os.path.join(base_dir, scenario)
+            base = _core.System.load(path)
+        elif isinstance(scenario, dict):
+            base = _core.System.from_json(json.dumps(scenario), f"{source}: scenario")
+        else:
+            raise InputError(f"{source}: scenario: must be a file path or a scenario object")
+        if "overrides" in doc:
+            base = _core.with_overrides(base, json.dumps(doc["overrides"]), f"{source}: overrides")
+        self.base_json = base.to_json()
+        self.base = base
+        self.runs = self._int("runs", 1)
+        self.seed = self._int("seed", 0, default=0)
+        self.batch_size = self._int("batch_size", 1, default=64)
+        self.on_invalid = doc.get("on_invalid", "error")
+        if self.on_invalid not in ("error", "redraw"):
+            raise InputError(f"{source}: on_invalid: must be \"error\" or \"redraw\", is {self.on_invalid!r}")
+        specs = doc.get("dispersions", [])
+        if not isinstance(specs, list):
+            raise InputError(f"{source}: dispersions: must be an array")
+        nominal = json.loads(self.base_json)
+        self.dispersions = [Dispersion(s, k, nominal) for k, s in enumerate(specs)]
+        retain = doc.get("retain", {})
+        self.retain_every = retain.get("every", 0) if isinstance(retain, dict) else None
+        if not isinstance(self.retain_every, int) or isinstance(self.retain_every, bool) or self.retain_every < 0:
+            raise InputError(f"{source}: retain.every: must be an integer >= 0 (0: no histories)")
+        self.digest = hashlib.sha256(json.dumps([self.base_json, doc], sort_keys=True).encode()).hexdigest()
+
+    def _int(self, key, lo, default=None):
+        v = self.doc.get(key, default)
+        if not isinstance(v, int) or isinstance(v, bool) or v < lo:
+            raise InputError(f"{self.source}: {key}: must be an integer >= {lo}, is {v!r}")
+        return v
+
+    def _rng(self, run, attempt):
+        # Keyed by (seed, run, attempt) alone: no stream is shared between runs.
+        return np.random.default_rng(np.random.SeedSequence(self.seed, spawn_key=(run, attempt)))
+
+    def draw(self, run, attempt=0):
+        rng = self._rng(run, attempt)
+        return {p: v for d in self.dispersions for p, v in d.draw(rng)}
+
+    def system(self, run):
+        """(System, drawn values) of a run: InputError naming the run and the field when invalid,
+        or a redraw (attempt 1, 2, ...) when on_invalid is "redraw"."""
+        for attempt in range(_MAX_REDRAWS if self.on_invalid == "redraw" else 1):
+            values = self.draw(run, attempt)
+            try:
+                overrides = json.dumps({p: np.asarray(v).tolist() for p, v in values.items()})
+                return _core.with_overrides(self.base, overrides, f"runs[{run}]"), values
+            except InputError as e:
+                if self.on_invalid == "error":
+                    raise
+                last = e
+        raise InputError(f"{last} (still invalid after {_MAX_REDRAWS} draws)")
+
+
+def load_campaign(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = json.load(f)
+    except json.JSONDecodeError as e:
+        raise InputError(f"{path}: not JSON ({e})") from None
+    return Campaign(doc, path, os.path.dirname(os.path.abspath(path)))
+
+
+def flatten(path, value):
+    """[(path, number)]: path, path[i], path[i][j], as the batch file's parameter names."""
+    v = np.asarray(value, float)
+    return [(path + "".join(f"[{j}]" for j in idx), float(v[idx])) for idx in np.ndindex(v.shape)]

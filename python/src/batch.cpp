@@ -1,0 +1,197 @@
+// batch_rollout(): many Systems of one structure through the C++ batch rollout (docs/batch.md)
+// with the GIL released, into NumPy arrays. with_overrides(): a System with scenario field paths
+// overridden, by the same code as `backsub batch --overrides` (apps/overrides.cpp).
+//
+// The applied parameters are read back from the BatchModel's own rows (the values the lanes
+// integrate), not from the scenarios: a dispersion that never reached the model shows up there.
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <backsub/batch.h>
+#include <backsub/errors.h>
+
+#include "core.h"
+#include "overrides.h"
+
+namespace backsub::python {
+namespace {
+
+using Json = nlohmann::json;
+
+// Scenario paths of every value of one model, in the order of BatchModel's parameter rows
+// (block by block, effector by effector, visitParams order, matrices column-major).
+std::vector<std::string> parameterPaths(const Model& model) {
+  std::vector<std::string> out;
+  model.forEachStore([&](const auto& store) {
+    using Type = typename std::decay_t<decltype(store)>::Type;
+    for (std::size_t e = 0; e < store.params.size(); ++e) {
+      std::string prefix;
+      if constexpr (std::is_same_v<Type, gen::Hub<double>>) {
+        prefix = "hub.";
+      } else {
+        prefix = std::string(Type::kListName) + "[" + std::to_string(e) + "].";
+      }
+      Type::visitParams(store.params[e], [&](const char* name, gen::ParamRule, const auto& v) {
+        using V = std::decay_t<decltype(v)>;
+        if constexpr (std::is_arithmetic_v<V>) {
+          out.push_back(prefix + name);
+        } else if constexpr (V::ColsAtCompileTime == 1) {
+          for (int i = 0; i < V::RowsAtCompileTime; ++i) out.push_back(prefix + name + "[" + std::to_string(i) + "]");
+        } else {
+          for (int c = 0; c < V::ColsAtCompileTime; ++c) {
+            for (int r = 0; r < V::RowsAtCompileTime; ++r) {
+              out.push_back(prefix + name + "[" + std::to_string(r) + "][" + std::to_string(c) + "]");
+            }
+          }
+        }
+      });
+    }
+  });
+  for (const char* load : {"external.force_B", "external.torque_B"}) {
+    for (int i = 0; i < 3; ++i) out.push_back(std::string(load) + "[" + std::to_string(i) + "]");
+  }
+  out.emplace_back("gravity.mu");
+  return out;
+}
+
+// Scenario paths of the state entries: hub.sigma_BN[0], hinged_rigid_bodies[2].theta_dot, ...
+std::vector<std::string> statePaths(const StateLayout& layout) {
+  std::vector<std::string> out(static_cast<std::size_t>(layout.size()));
+  for (const auto& [name, offset] : StateLayout::hubStates()) {
+    for (int i = 0; i < 3; ++i) out[static_cast<std::size_t>(offset + i)] = "hub." + std::string(name) + "[" + std::to_string(i) + "]";
+  }
+  for (const CoordinateSlot& s : layout.coordinateSlots()) {
+    const std::string p = std::string(s.listName) + "[" + std::to_string(s.index) + "]." + s.name;
+    out[static_cast<std::size_t>(s.offset)] = p;
+    out[static_cast<std::size_t>(s.rateOffset)] = p + "_dot";
+  }
+  return out;
+}
+
+template <typename T>
+py::array_t<T> zeros(std::vector<py::ssize_t> shape) {
+  py::array_t<T> a(shape);
+  std::fill(a.mutable_data(), a.mutable_data() + a.size(), T{});
+  return a;
+}
+
+py::dict batchRollout(const std::vector<std::shared_ptr<System>>& systems, unsigned threads,
+                      const std::optional<std::string>& simd, bool histories) {
+  if (systems.empty()) throw InputError("systems: must not be empty");
+  const SimulationSettings& sim = systems.front()->scenario.simulation;
+  BatchModel batch;
+  for (std::size_t i = 0; i < systems.size(); ++i) {
+    const System& s = *systems[i];
+    const SimulationSettings& own = s.scenario.simulation;
+    if (own.integrator.kind != IntegratorSettings::Kind::kRK4) {
+      throw InputError("systems[" + std::to_string(i) + "].simulation.integrator: batch runs rk4 only");
+    }
+    if (own.integrator.dt != sim.integrator.dt || own.duration != sim.duration || own.outputEvery != sim.outputEvery) {
+      throw InputError("systems[" + std::to_string(i) + "].simulation: dt, duration and output_every must be those of systems[0]");
+    }
+    batch.add(*s.model, initialState(s.scenario, *s.model));  // InputError names instances[i]
+  }
+  BatchSettings settings;
+  settings.dt = sim.integrator.dt;
+  settings.duration = sim.duration;
+  settings.outputEvery = sim.outputEvery;
+  settings.threads = threads;
+  if (simd) {
+    SimdTarget t;
+    if (!parseSimdTargetName(*simd, &t)) throw InputError("simd: must be sse2 or avx2, is '" + *simd + "'");
+    settings.simd = selectSimdTarget(t, "simd");
+  }
+  const BatchShape shape = batchShape(batch, settings);
+  const auto n = static_cast<py::ssize_t>(shape.instances);
+  const auto outputs = static_cast<py::ssize_t>(shape.outputs);
+  const auto states = static_cast<py::ssize_t>(shape.states);
+
+  py::dict out;
+  auto finals = zeros<double>({n, states});
+  auto failed = zeros<std::int64_t>({n});
+  BatchOutputs arrays{nullptr, nullptr, finals.mutable_data(), failed.mutable_data()};
+  if (histories) {
+    auto x = zeros<double>({n, outputs, states});
+    auto d = zeros<double>({n, outputs, static_cast<py::ssize_t>(BatchShape::kDiagnostics)});
+    arrays.states = x.mutable_data();
+    arrays.diagnostics = d.mutable_data();
+    out["states"] = x;
+    out["diagnostics"] = d;
+  }
+  BatchStats stats;
+  {
+    py::gil_scoped_release release;  // the arrays' buffers stay owned by `out`
+    stats = batchRollout(batch, settings, arrays);
+  }
+  out["t"] = batchOutputTimes(settings);
+  out["final_states"] = finals;
+  out["failed_step"] = failed;
+  out["state_names"] = statePaths(batch.layout());
+
+  // Read back: every parameter row and load row and the initial state, per instance.
+  const std::vector<std::string> names = parameterPaths(batch.instance(0));
+  std::vector<const std::vector<double>*> rows;
+  for (int b = 0; b < StateLayout::kNumBlocks; ++b) {
+    for (const auto& r : batch.params(b)) rows.push_back(&r);
+  }
+  for (const auto& r : batch.loads()) rows.push_back(&r);
+  if (rows.size() != names.size()) throw std::logic_error("batch_rollout: parameter rows and names differ");
+  auto params = zeros<double>({n, static_cast<py::ssize_t>(rows.size())});
+  auto p = params.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < rows.size(); ++k) p(i, static_cast<py::ssize_t>(k)) = (*rows[k])[static_cast<std::size_t>(i)];
+  }
+  auto x0 = zeros<double>({n, states});
+  auto x = x0.mutable_unchecked<2>();
+  for (py::ssize_t j = 0; j < states; ++j) {
+    for (py::ssize_t i = 0; i < n; ++i) x(i, j) = batch.initialStates()[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)];
+  }
+  out["parameter_names"] = names;
+  out["parameters"] = params;
+  out["initial_states"] = x0;
+  out["simd"] = simdTargetName(stats.simd);
+  out["threads"] = stats.threads;
+  out["steps"] = stats.steps;
+  return out;
+}
+
+std::shared_ptr<System> withOverrides(const System& s, const std::string& overrides, const std::string& where) {
+  Json o;
+  try {
+    o = Json::parse(overrides);
+  } catch (const Json::parse_error& e) {
+    throw InputError(where + ": overrides are not JSON (" + e.what() + ")");
+  }
+  const Json doc = cli::applyOverrides(Json::parse(scenarioToJson(s.scenario)), o, where);
+  try {
+    return std::make_shared<System>(parseScenario(doc.dump(), where));
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+void bindBatch(py::module_& m) {
+  m.def("batch_rollout", &batchRollout, py::arg("systems"), py::arg("threads") = 1,
+        py::arg("simd") = py::none(), py::arg("histories") = true,
+        "Integrates every System (one structure, rk4, the simulation settings of systems[0]) in one "
+        "C++ batch rollout with the GIL released. Returns a dict of NumPy arrays: t (outputs), "
+        "states and diagnostics (instance, output, ...; only with histories), final_states, "
+        "failed_step, initial_states, parameters (instance, parameter: read back from the batch "
+        "model), parameter_names and state_names (scenario paths), simd, threads, steps.");
+  m.def("with_overrides", &withOverrides, py::arg("system"), py::arg("overrides"), py::arg("where"),
+        "A new System: `system`'s scenario with overrides (JSON text: an object of field paths, "
+        "as `backsub batch --overrides`) applied and validated; InputError messages start with `where`.");
+}
+
+}  // namespace backsub::python
