@@ -60,9 +60,8 @@ def _campaign(args):
         print(statistics_table(results))
         if plots:
             path = os.path.join(args.out, "plots.png")
-            _write_atomic(path, lambda tmp: plot_campaign(results, tmp + ".png", plots.get("envelopes", ()),
-                                                          plots.get("histograms", ())) or
-                          os.replace(tmp + ".png", tmp))
+            _write_atomic(path, lambda tmp: plot_campaign(results, tmp, plots.get("envelopes", ()),
+                                                          plots.get("histograms", ())))
             print(f"plots       {path}")
         print(f"results     {os.path.join(args.out, 'results.nc')}")
     except (InputError, OSError, ValueError) as e:

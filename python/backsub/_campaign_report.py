@@ -59,5 +59,5 @@ def plot_campaign(ds, path, envelopes=(), histograms=()):
         ax.hist(v[np.isfinite(v)], bins=30)
         ax.set(title=h, ylabel="runs")
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, format="png")  # PNG whatever the (temporary) name
     plt.close(fig)

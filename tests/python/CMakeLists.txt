@@ -6,10 +6,12 @@
 #   python.stub     the generated .pyi matches the module
 #   python.plot     plots render to a non-trivial image
 #   python.default_scenario  scenarios/default.json is what scenarios/make_default.py writes
+#   python.campaign       batch binding vs `backsub batch`, dispersions read back, LocalCluster == serial
+#   python.campaign_dask  a real scheduler and workers (one killed), a killed campaign resumed
 if(NOT TARGET backsub_python OR NOT TARGET backsub_cli)
   return()
 endif()
-foreach(name api errors threads memory stub plot default_scenario)
+foreach(name api errors threads memory stub plot default_scenario campaign campaign_dask)
   add_test(NAME python.${name}
     COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
             BACKSUB_CLI=$<TARGET_FILE:backsub_cli> BACKSUB_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios
@@ -17,3 +19,5 @@ foreach(name api errors threads memory stub plot default_scenario)
             ${BACKSUB_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
   set_tests_properties(python.${name} PROPERTIES TIMEOUT 300 LABELS python)
 endforeach()
+# Each well under a minute; the Dask ones start processes that must not outlive a hung test.
+set_tests_properties(python.campaign python.campaign_dask PROPERTIES TIMEOUT 150)

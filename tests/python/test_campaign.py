@@ -1,0 +1,165 @@
+"""Campaigns: the batch binding against `backsub batch` and single runs, dispersions read back from
+the model, a 2-worker LocalCluster against the serial in-process run, refusals naming the field."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+import xarray as xr
+from scipy.spatial.transform import Rotation
+
+from backsub import InputError, _core
+from backsub._campaign_run import compute_batch, run_campaign, worker_document
+from backsub.campaign import Campaign, dcm_to_mrp, flatten, mrp_to_dcm
+from conftest import run_cli, write_json
+
+DEFAULT = os.path.join(os.environ["BACKSUB_SCENARIOS"], "default.json")
+DISPERSIONS = [
+    {"path": "hub.mass", "distribution": "normal", "sigma": 0.01, "relative": True},
+    {"path": "hub.I_Bc_B", "distribution": "inertia", "sigma": 0.02, "relative": True, "angle": 0.05},
+    {"path": "hub.sigma_BN", "distribution": "rotation", "angle": 0.2},
+    {"path": "hub.omega_BN_B", "distribution": "uniform", "half_width": 0.002},
+    {"path": "hinged_rigid_bodies[*].k", "distribution": "normal", "sigma": 0.05, "relative": True},
+    {"path": "hinged_rigid_bodies[3].dcm_HB", "distribution": "rotation", "angle": 0.01},
+    {"path": "linear_spring_mass_dampers[*].rho", "distribution": "uniform", "half_width": 0.01},
+]
+
+
+def campaign_doc(runs=12, duration=2.0, **extra):
+    doc = {"scenario": DEFAULT, "runs": runs, "seed": 7, "batch_size": 4,
+           "overrides": {"simulation.duration": duration}, "dispersions": DISPERSIONS,
+           "retain": {"every": 5}}
+    doc.update(extra)
+    return doc
+
+
+def assert_same(a, b):
+    """Every variable and coordinate equal to the bit (NaN where NaN)."""
+    assert set(a.variables) == set(b.variables)
+    for name in a.variables:
+        x, y = a[name].values, b[name].values
+        if x.dtype.kind == "f":
+            assert np.array_equal(x, y, equal_nan=True), name
+        else:
+            assert (x == y).all(), name
+
+
+def test_batch_binding_equals_backsub_batch_and_single_runs(tmp_path):
+    overrides = [{}, {"hub.mass": 700, "hinged_rigid_bodies[0].k": 20},
+                 {"hub.omega_BN_B": [0.01, 0.02, -0.03], "linear_spring_mass_dampers[2].rho": 0.05}]
+    nominal = _core.with_overrides(_core.System.load(DEFAULT), '{"simulation.duration": 3}', "test")
+    scenario = tmp_path / "s.json"
+    scenario.write_text(nominal.to_json())
+    run_cli("batch", str(scenario), "--overrides", write_json(tmp_path / "o.json", {"instances": overrides}),
+            "--out", str(tmp_path / "b.nc"))
+    systems = [_core.with_overrides(nominal, json.dumps(o), f"instances[{i}]") for i, o in enumerate(overrides)]
+    out = _core.batch_rollout(systems)
+    cli = xr.load_dataset(tmp_path / "b.nc")
+    assert np.array_equal(out["states"], cli.states.values)  # the same rollout: the same bits
+    assert np.array_equal(out["final_states"], cli.final_state.values)
+    assert np.array_equal(out["t"], cli.time.values)
+    for i, s in enumerate(systems):  # each alone through integrate(): equal to rounding (docs/batch.md)
+        alone = s.simulate()
+        scale = np.abs(alone.states).max()
+        assert np.all(np.abs(out["states"][i] - alone.states) <= 1e-12 * (np.abs(alone.states) + scale))
+
+
+def test_every_dispersed_field_is_read_back_from_the_model(tmp_path):
+    c = Campaign(campaign_doc(runs=5), "c.json")
+    piece = compute_batch(worker_document(c), [0, 3, 4])
+    names = list(piece["parameter"])
+    # Every [*] expanded: 10 panels' k, 10 slosh rho, and every matrix and vector entry.
+    assert sum(n.startswith("hinged_rigid_bodies[") and n.endswith("].k") for n in names) == 10
+    assert "hub.I_Bc_B[0][1]" in names and "hinged_rigid_bodies[3].dcm_HB[2][1]" in names
+    for row, run in enumerate([0, 3, 4]):
+        drawn = dict(kv for p, v in c.draw(run).items() for kv in flatten(p, v))
+        scenario = json.loads(c.system(run)[0].to_json())  # what the library parsed
+        for k, n in enumerate(names):
+            assert piece["parameters"][row, k] == drawn[n], (run, n)
+            node = scenario
+            for part in n.replace("]", "").replace("[", ".").split("."):
+                node = node[int(part)] if part.isdigit() else node[part]
+            assert node == drawn[n], (run, n)
+        assert drawn["hub.mass"] != 750  # dispersed, not the nominal value
+
+
+def test_draws_depend_only_on_seed_and_run_and_stay_physical():
+    c = Campaign(campaign_doc(runs=100), "c.json")
+    again = Campaign(campaign_doc(runs=3), "c.json")  # another run count: the same draws
+    for run in (0, 1, 2):
+        a, b = c.draw(run), again.draw(run)
+        assert all(np.array_equal(a[p], b[p]) for p in a)
+    assert not np.array_equal(c.draw(0)["hub.omega_BN_B"], c.draw(1)["hub.omega_BN_B"])
+    nominal = json.loads(c.base_json)
+    for run in range(20):
+        d = c.draw(run)
+        r0 = np.array(nominal["hinged_rigid_bodies"][3]["dcm_HB"])
+        r = d["hinged_rigid_bodies[3].dcm_HB"]
+        assert np.allclose(r @ r.T, np.eye(3), atol=1e-14)
+        angle = np.arccos(np.clip((np.trace(r @ r0.T) - 1) / 2, -1, 1))
+        assert angle <= 0.01 + 1e-12
+        inertia = d["hub.I_Bc_B"]
+        assert np.array_equal(inertia, inertia.T) and np.linalg.eigvalsh(inertia).min() > 0
+        assert np.all(np.abs(d["hub.omega_BN_B"] - nominal["hub"]["omega_BN_B"]) <= 0.002)
+
+
+def test_mrp_conversions_match_scipy():
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        rotvec = rng.normal(size=3)
+        rotvec *= rng.uniform(0, np.pi) / np.linalg.norm(rotvec)
+        phi = np.linalg.norm(rotvec)
+        sigma = np.tan(phi / 4) * rotvec / phi
+        # [BN] maps N components to B components: the passive form of the rotation N -> B.
+        dcm = Rotation.from_rotvec(rotvec).as_matrix().T
+        assert np.allclose(mrp_to_dcm(sigma), dcm, atol=1e-14)
+        assert np.allclose(dcm_to_mrp(dcm), sigma, atol=1e-14)
+
+
+def test_two_worker_local_cluster_equals_the_serial_run(tmp_path):
+    path = write_json(tmp_path / "c.json", campaign_doc())
+    c = Campaign(json.load(open(path)), path)
+    serial = run_campaign(c, str(tmp_path / "serial"), workers=0, progress=False)
+    dask = run_campaign(c, str(tmp_path / "dask"), workers=2, batch_size=5, progress=False)
+    assert serial.sizes["run"] == 12 and (serial.run.values == np.arange(12)).all()
+    assert_same(serial, dask)
+    # ...and one batch of every run, in this process, in another grouping of lanes.
+    whole = compute_batch(worker_document(c), list(range(12)))
+    assert np.array_equal(whole["final_state"], serial.final_state.values)
+    assert_same(xr.load_dataset(tmp_path / "dask" / "results.nc"), serial)
+
+
+@pytest.mark.parametrize("dispersion, message", [
+    ({"path": "hub.mas", "distribution": "normal", "sigma": 1},
+     "dispersions[0] (hub.mas): 'hub.mas': no such field in the scenario"),
+    ({"path": "hinged_rigid_bodies[*].kk", "distribution": "normal", "sigma": 1},
+     "'hinged_rigid_bodies[0].kk': no such field"),
+    ({"path": "hub.mass", "distribution": "gaussian", "sigma": 1},
+     "dispersions[0] (hub.mass).distribution: must be one of normal, uniform, inertia, rotation, is 'gaussian'"),
+    ({"path": "hub.mass", "distribution": "normal", "sigma": -1}, "dispersions[0] (hub.mass).sigma: must be a number >= 0"),
+    ({"path": "hub.mass", "distribution": "normal", "half_width": 1}, "dispersions[0] (hub.mass).half_width: not a parameter"),
+    ({"path": "hub.mass", "distribution": "rotation", "angle": 1}, "a rotation dispersion needs a field of shape"),
+])
+def test_bad_dispersions_are_refused_naming_the_field(dispersion, message):
+    with pytest.raises(InputError) as e:
+        Campaign(campaign_doc(dispersions=[dispersion]), "c.json")
+    assert message in str(e.value)
+
+
+def test_a_field_outside_the_model_is_refused():
+    c = Campaign(campaign_doc(dispersions=[{"path": "simulation.dt", "distribution": "uniform",
+                                            "half_width": 0}]), "c.json")
+    with pytest.raises(InputError, match="'simulation.dt' is not a model parameter or initial state"):
+        compute_batch(worker_document(c), [0])
+
+
+def test_an_invalid_dispersed_run_is_an_error_or_redrawn():
+    wide = [{"path": "hub.mass", "distribution": "normal", "sigma": 700}]  # often negative
+    c = Campaign(campaign_doc(dispersions=wide), "c.json")
+    bad = next(r for r in range(50) if c.draw(r)["hub.mass"] <= 0)
+    with pytest.raises(InputError, match=rf"^runs\[{bad}\]: hub.mass: must be > 0"):
+        c.system(bad)
+    redraw = Campaign(campaign_doc(dispersions=wide, on_invalid="redraw"), "c.json")
+    system, values = redraw.system(bad)
+    assert values["hub.mass"] > 0 and json.loads(system.to_json())["hub"]["mass"] == values["hub.mass"]
