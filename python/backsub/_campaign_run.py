@@ -25,11 +25,12 @@ def _worker_campaign(worker_doc_text):
     return Campaign(json.loads(worker_doc_text), "<campaign>")
 
 
-def compute_batch(worker_doc_text, runs):
-    """The summaries of `runs` (a list of run indices): a dict of NumPy arrays."""
+def compute_batch(worker_doc_text, runs, threads=1):
+    """The summaries of `runs` (a list of run indices): a dict of NumPy arrays. One thread: a
+    Dask worker process is one core."""
     c = _worker_campaign(worker_doc_text)
     systems, drawn = zip(*(c.system(r) for r in runs))
-    out = _core.batch_rollout(list(systems), threads=1, histories=True)
+    out = _core.batch_rollout(list(systems), threads=threads, histories=True)
     return summarize(c, list(runs), drawn, out)
 
 
