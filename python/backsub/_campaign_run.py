@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import functools
 import json
+import logging
 import os
 import sys
 
@@ -172,7 +173,8 @@ def run_campaign(c, out, scheduler=None, workers=None, batch_size=None, progress
         cluster = None
         if scheduler is None:
             cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                                   processes=True, host="127.0.0.1", dashboard_address=None)
+                                   processes=True, host="127.0.0.1", dashboard_address=None,
+                                   silence_logs=logging.ERROR)
         client = Client(scheduler or cluster)
         try:
             futures = [client.submit(compute_batch, doc, runs, pure=False) for runs in batches]

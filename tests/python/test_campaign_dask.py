@@ -73,6 +73,7 @@ def test_killed_worker_on_a_real_cluster_loses_nothing(tmp_path, reference):
         run = subprocess.Popen(campaign(path, out, "--scheduler", address), stdout=subprocess.PIPE)
         wait_for_pieces(out, 2, run)
         procs[1].kill()
+        assert pieces(out) < 16  # killed midway
         assert run.wait(timeout=300) == 0
         assert_same(xr.load_dataset(out / "results.nc"), ref)
         assert procs[2].poll() is None  # the other worker did the rest
