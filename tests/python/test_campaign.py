@@ -163,3 +163,18 @@ def test_an_invalid_dispersed_run_is_an_error_or_redrawn():
     redraw = Campaign(campaign_doc(dispersions=wide, on_invalid="redraw"), "c.json")
     system, values = redraw.system(bad)
     assert values["hub.mass"] > 0 and json.loads(system.to_json())["hub"]["mass"] == values["hub.mass"]
+
+
+def test_a_dispersion_that_never_reaches_the_model_stops_the_campaign(monkeypatch):
+    # Basilisk #1164: nested dispersions drawn but never applied. Drop one on the way to the model.
+    applied = _core.with_overrides
+
+    def lossy(system, overrides, where):
+        o = json.loads(overrides)
+        o.pop("hinged_rigid_bodies[3].dcm_HB", None)
+        return applied(system, json.dumps(o), where)
+
+    c = Campaign(campaign_doc(runs=3), "c.json")
+    monkeypatch.setattr(_core, "with_overrides", lossy)
+    with pytest.raises(RuntimeError, match=r"runs\[1\]: hinged_rigid_bodies\[3\].dcm_HB\[0\]\[0\]: drawn .* but the model has"):
+        compute_batch(worker_document(c), [1])
