@@ -17,8 +17,9 @@ from test_campaign import DEFAULT, assert_same
 from conftest import write_json
 
 PY = sys.executable
-# Long enough runs (the default scenario, 100 s) that batches are still pending when we kill.
-DOC = {"scenario": DEFAULT, "runs": 32, "seed": 11, "batch_size": 2,
+# Runs long enough (the default scenario over 200 s, ~0.1 s a batch) that most batches are still
+# pending when we kill.
+DOC = {"scenario": DEFAULT, "runs": 24, "seed": 11, "batch_size": 2, "overrides": {"simulation.duration": 200},
        "dispersions": [{"path": "hub.mass", "distribution": "normal", "sigma": 0.01, "relative": True},
                        {"path": "hinged_rigid_bodies[*].k", "distribution": "uniform", "half_width": 1},
                        {"path": "hub.sigma_BN", "distribution": "rotation", "angle": 0.1}]}
@@ -73,7 +74,7 @@ def test_killed_worker_on_a_real_cluster_loses_nothing(tmp_path, reference):
         run = subprocess.Popen(campaign(path, out, "--scheduler", address), stdout=subprocess.PIPE)
         wait_for_pieces(out, 2, run)
         procs[1].kill()
-        assert pieces(out) < 16  # killed midway
+        assert pieces(out) < 12  # killed midway
         assert run.wait(timeout=300) == 0
         assert_same(xr.load_dataset(out / "results.nc"), ref)
         assert procs[2].poll() is None  # the other worker did the rest
@@ -91,12 +92,12 @@ def test_a_killed_campaign_resumes_where_it_stopped(tmp_path, reference):
     run.send_signal(signal.SIGKILL)
     run.wait()
     done = pieces(out)
-    assert 3 <= done < 16  # stopped midway
+    assert 3 <= done < 12  # stopped midway
     assert not os.path.exists(out / "results.nc")
     # Resumed with another batch size: the completed runs are kept, the rest computed.
     subprocess.run(campaign(path, out, "--workers", "0", "--batch-size", "3"), check=True, timeout=300)
     with open(out / "manifest.json") as f:
         manifest = json.load(f)
     runs = sorted(r for p in manifest["pieces"] for r in p["runs"])
-    assert runs == list(range(32))  # each exactly once
+    assert runs == list(range(24))  # each exactly once
     assert_same(xr.load_dataset(out / "results.nc"), ref)
