@@ -178,3 +178,38 @@ def test_a_dispersion_that_never_reaches_the_model_stops_the_campaign(monkeypatc
     monkeypatch.setattr(_core, "with_overrides", lossy)
     with pytest.raises(RuntimeError, match=r"runs\[1\]: hinged_rigid_bodies\[3\].dcm_HB\[0\]\[0\]: drawn .* but the model has"):
         compute_batch(worker_document(c), [1])
+
+
+def campaign_cli(*args):
+    import subprocess
+    import sys
+    p = subprocess.run([sys.executable, "-m", "backsub", "campaign", *args, "--no-progress"],
+                       capture_output=True, text=True, timeout=120)
+    return p.returncode, p.stdout, p.stderr
+
+
+def test_the_command_refuses_bad_input_in_one_line_naming_the_field(tmp_path):
+    bad = write_json(tmp_path / "bad.json", campaign_doc(runs=0))
+    code, _, err = campaign_cli(bad, "--out", str(tmp_path / "r"), "--workers", "0")
+    assert (code, err) == (2, f"backsub: {bad}: runs: must be an integer >= 1, is 0\n")
+    one = write_json(tmp_path / "one.json", campaign_doc(runs=2))
+    other = write_json(tmp_path / "other.json", campaign_doc(runs=3))
+    assert campaign_cli(one, "--out", str(tmp_path / "r"), "--workers", "0")[0] == 0
+    code, _, err = campaign_cli(other, "--out", str(tmp_path / "r"), "--workers", "0")
+    assert code == 2 and "--out: " in err and "holds the results of another campaign" in err
+
+
+def test_statistics_table_and_plots(tmp_path):
+    from backsub._campaign_report import plot_campaign, statistics_table
+    c = Campaign(campaign_doc(runs=6), "c.json")
+    ds = run_campaign(c, str(tmp_path / "r"), workers=0, progress=False)
+    rows = {line.split()[1]: line.split()[2:] for line in statistics_table(ds).splitlines()
+            if line.startswith("parameters ")}
+    masses = ds.parameters.sel(parameter="hub.mass").values
+    assert float(rows["hub.mass"][0]) == pytest.approx(masses.mean(), rel=1e-5)  # printed to 6 digits
+    assert float(rows["hub.mass"][3]) == pytest.approx(np.median(masses), rel=1e-5)
+    plot_campaign(ds, tmp_path / "p.png", envelopes=["hub.omega_BN_B[0]"], histograms=["energy_drift"])
+    with open(tmp_path / "p.png", "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+    with pytest.raises(ValueError, match="plots.histograms: 'nope' is not a summary"):
+        plot_campaign(ds, tmp_path / "q.png", histograms=["nope"])
