@@ -20,6 +20,7 @@
 #include <backsub/errors.h>
 
 #include "core.h"
+#include "interrupt.h"
 #include "overrides.h"
 
 namespace backsub::python {
@@ -127,10 +128,24 @@ py::dict batchRollout(const std::vector<std::shared_ptr<System>>& systems, unsig
     out["states"] = x;
     out["diagnostics"] = d;
   }
+  // Python's own SIGINT handler cannot run while the GIL is released, so on the main thread the
+  // CLI's handler stops the rollout at its next step (as `backsub batch`) and KeyboardInterrupt
+  // follows. Other threads (a Dask worker's) leave the process's handlers alone.
+  py::object threading = py::module_::import("threading");
+  std::optional<cli::InterruptGuard> guard;
+  if (threading.attr("current_thread")().is(threading.attr("main_thread")())) {
+    guard.emplace();
+    settings.stopRequested = &cli::gInterrupted;
+  }
   BatchStats stats;
   {
     py::gil_scoped_release release;  // the arrays' buffers stay owned by `out`
     stats = batchRollout(batch, settings, arrays);
+  }
+  guard.reset();
+  if (stats.stopped) {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
   }
   out["t"] = batchOutputTimes(settings);
   out["final_states"] = finals;

@@ -84,3 +84,30 @@ def test_ctrl_c_interrupts_a_long_run_with_keyboard_interrupt():
     assert p.returncode == 0, out
     assert out.startswith("interrupted after"), out
     assert time.monotonic() - sent < 5
+
+
+def test_ctrl_c_interrupts_a_batch_rollout_with_keyboard_interrupt():
+    script = textwrap.dedent(f"""
+        import json, sys, backsub
+        from backsub import _core
+        s = _core.with_overrides(_core.System.load({DEFAULT!r}), json.dumps({{"simulation.duration": 1e6}}), "t")
+        print("started", flush=True)
+        try:
+            _core.batch_rollout([s, s], histories=False)   # hours of work
+        except KeyboardInterrupt:
+            print("interrupted", flush=True)
+            sys.exit(0)
+        sys.exit(3)
+    """)
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=os.environ)
+    try:
+        assert p.stdout.readline().strip() == "started"
+        time.sleep(0.5)
+        p.send_signal(signal.SIGINT)
+        out, _ = p.communicate(timeout=30)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    assert p.returncode == 0, out
+    assert out == "interrupted\n", out
