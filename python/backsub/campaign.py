@@ -195,6 +195,13 @@ class Campaign:
         self.retain_every = retain.get("every", 0) if isinstance(retain, dict) else None
         if not isinstance(self.retain_every, int) or isinstance(self.retain_every, bool) or self.retain_every < 0:
             raise InputError(f"{source}: retain.every: must be an integer >= 0 (0: no histories)")
+        # Checked now, not after hours of runs; the names themselves when the results exist.
+        plots = doc.get("plots", {})
+        for key, names in (plots.items() if isinstance(plots, dict) else [("", None)]):
+            if key not in ("envelopes", "histograms") or not isinstance(names, list) or \
+               not all(isinstance(n, str) for n in names):
+                raise InputError(f"{source}: plots{'.' + key if key else ''}: must be an object of "
+                                 "envelopes and histograms, each an array of names")
         self.digest = hashlib.sha256(json.dumps([self.base_json, doc], sort_keys=True).encode()).hexdigest()
 
     def _int(self, key, lo, default=None):

@@ -213,3 +213,16 @@ def test_statistics_table_and_plots(tmp_path):
         assert f.read(8) == b"\x89PNG\r\n\x1a\n"
     with pytest.raises(ValueError, match="plots.histograms: 'nope' is not a summary"):
         plot_campaign(ds, tmp_path / "q.png", histograms=["nope"])
+
+
+@pytest.mark.parametrize("member, message", [
+    ({"plots": {"envelope": []}}, "c.json: plots.envelope: must be an object of envelopes and histograms"),
+    ({"plots": {"histograms": "energy_drift"}}, "c.json: plots.histograms: must be an object"),
+    ({"retain": {"every": -1}}, "c.json: retain.every: must be an integer >= 0"),
+    ({"on_invalid": "skip"}, "c.json: on_invalid: must be \"error\" or \"redraw\", is 'skip'"),
+    ({"runz": 3}, "c.json: runz: unknown member"),
+])
+def test_bad_campaign_members_are_refused_naming_the_field(member, message):
+    with pytest.raises(InputError) as e:
+        Campaign(campaign_doc(**member), "c.json")
+    assert message in str(e.value)
