@@ -30,13 +30,7 @@ def _index_paths(doc, path, where):
     if not m:
         return [path]
     head = path[:m.start()]
-    node = doc
-    for part in re.findall(r"[^.\[\]]+|\[\d+\]", head):
-        key = int(part[1:-1]) if part.startswith("[") else part
-        try:
-            node = node[key]
-        except (KeyError, IndexError, TypeError):
-            raise InputError(f"{where}: '{path}': no such object in the scenario") from None
+    node = _walk(doc, head, where, path, "object")
     if not isinstance(node, list):
         raise InputError(f"{where}: '{path}': {head} is not a list")
     out = []
@@ -45,15 +39,20 @@ def _index_paths(doc, path, where):
     return out
 
 
-def _get(doc, path, where):
+def _walk(doc, path, where, shown, what):
+    """The node at `path`; a missing step is an error naming `shown` (the user's whole path)."""
     node = doc
     for part in re.findall(r"[^.\[\]]+|\[\d+\]", path):
         key = int(part[1:-1]) if part.startswith("[") else part
         try:
             node = node[key]
         except (KeyError, IndexError, TypeError):
-            raise InputError(f"{where}: '{path}': no such field in the scenario") from None
+            raise InputError(f"{where}: '{shown}': no such {what} in the scenario") from None
     return node
+
+
+def _get(doc, path, where):
+    return _walk(doc, path, where, path, "field")
 
 
 def _axis_angle(axis, angle):
