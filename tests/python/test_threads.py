@@ -57,6 +57,23 @@ def test_the_main_thread_runs_python_while_a_simulation_runs():
     assert len(inside) >= 10, (len(inside), end - start)
 
 
+def _interrupt(script):
+    """Runs `script` until it prints "started", sends SIGINT half a second later; returns the exit
+    code, the rest of its output and the seconds from the signal to its exit."""
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=os.environ)
+    try:
+        assert p.stdout.readline().strip() == "started"
+        time.sleep(0.5)
+        sent = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        out, _ = p.communicate(timeout=30)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    return p.returncode, out, time.monotonic() - sent
+
+
 def test_ctrl_c_interrupts_a_long_run_with_keyboard_interrupt():
     script = textwrap.dedent(f"""
         import sys, time, backsub
@@ -70,20 +87,10 @@ def test_ctrl_c_interrupts_a_long_run_with_keyboard_interrupt():
             sys.exit(0)
         sys.exit(3)
     """)
-    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=os.environ)
-    try:
-        assert p.stdout.readline().strip() == "started"
-        time.sleep(0.5)
-        sent = time.monotonic()
-        p.send_signal(signal.SIGINT)
-        out, _ = p.communicate(timeout=30)
-    finally:
-        if p.poll() is None:
-            p.kill()
-            p.wait()
-    assert p.returncode == 0, out
+    returncode, out, seconds = _interrupt(script)
+    assert returncode == 0, out
     assert out.startswith("interrupted after"), out
-    assert time.monotonic() - sent < 5
+    assert seconds < 5
 
 
 def test_ctrl_c_interrupts_a_batch_rollout_with_keyboard_interrupt():
@@ -99,15 +106,6 @@ def test_ctrl_c_interrupts_a_batch_rollout_with_keyboard_interrupt():
             sys.exit(0)
         sys.exit(3)
     """)
-    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=os.environ)
-    try:
-        assert p.stdout.readline().strip() == "started"
-        time.sleep(0.5)
-        p.send_signal(signal.SIGINT)
-        out, _ = p.communicate(timeout=30)
-    finally:
-        if p.poll() is None:
-            p.kill()
-            p.wait()
-    assert p.returncode == 0, out
+    returncode, out, _ = _interrupt(script)
+    assert returncode == 0, out
     assert out == "interrupted\n", out
