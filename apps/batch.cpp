@@ -139,7 +139,7 @@ int runBatch(const Options& o) {
   settings.threads = o.threads;
   if (!o.simd.empty()) {
     SimdTarget t;
-    if (!parseSimdTargetName(o.simd, &t)) throw UsageError("--simd: must be sse2 or avx2, is '" + o.simd + "'");
+    if (!parseSimdTargetName(o.simd, &t) || t == SimdTarget::kScalar) throw UsageError("--simd: must be sse2 or avx2, is '" + o.simd + "'");
     settings.simd = selectSimdTarget(t, "--simd");
   }
   const BatchShape shape = batchShape(batch, settings);

@@ -84,6 +84,25 @@ void derivativeEvaluation(benchmark::State& state, Method method) {
   state.counters["dof"] = static_cast<double>(sc.layout().numAccelerations());
 }
 
+// Back-substitution on one SIMD path (the default above is the widest this CPU runs).
+void derivativeOnTarget(benchmark::State& state, backsub::SimdTarget target) {
+  if (!backsub::cpuSupports(target)) {
+    state.SkipWithError("this CPU does not run this target");
+    return;
+  }
+  std::mt19937_64 rng(20261213);
+  const backsub::Model sc =
+      makeSpacecraft(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), rng);
+  const Eigen::VectorXd x = makeState(sc, rng);
+  Eigen::VectorXd xDot(sc.layout().size());
+  backsub::Evaluator evaluator(sc, Method::kBackSubstitution, target);
+  for (auto _ : state) {
+    evaluator.derivatives(x, &xDot);
+    benchmark::DoNotOptimize(xDot.data());
+    benchmark::ClobberMemory();
+  }
+}
+
 void rk4Step(benchmark::State& state) {
   std::mt19937_64 rng(20261213);
   const backsub::Model sc =
@@ -155,6 +174,15 @@ const bool registered = [] {
   for (const auto& [name, method] : methods) {
     auto* b = benchmark::RegisterBenchmark(name, derivativeEvaluation, method);
     for (const auto& [ns, np] : grid()) b->Args({ns, np});
+  }
+  for (const backsub::SimdTarget t :
+       {backsub::SimdTarget::kScalar, backsub::SimdTarget::kSse2, backsub::SimdTarget::kAvx2}) {
+    auto* b = benchmark::RegisterBenchmark(
+        (std::string("BackSubstitution_") + backsub::simdTargetName(t)).c_str(), derivativeOnTarget, t);
+    for (const auto& [ns, np] : std::vector<std::pair<int, int>>{
+             {0, 0}, {1, 0}, {0, 1}, {10, 0}, {0, 10}, {10, 10}, {11, 11}, {20, 20}, {50, 50}, {100, 100}}) {
+      b->Args({ns, np});
+    }
   }
   benchmark::RegisterBenchmark("RK4Step", rk4Step)->Args({10, 10});
   for (const auto& [name, f] : {std::pair{"LoadScenario", loadScenarioText},

@@ -108,7 +108,7 @@ py::dict batchRollout(const std::vector<std::shared_ptr<System>>& systems, unsig
   settings.threads = threads;
   if (simd) {
     SimdTarget t;
-    if (!parseSimdTargetName(*simd, &t)) throw InputError("simd: must be sse2 or avx2, is '" + *simd + "'");
+    if (!parseSimdTargetName(*simd, &t) || t == SimdTarget::kScalar) throw InputError("simd: must be sse2 or avx2, is '" + *simd + "'");
     settings.simd = selectSimdTarget(t, "simd");
   }
   const BatchShape shape = batchShape(batch, settings);

@@ -162,7 +162,11 @@ BatchStats batchRollout(const BatchModel& model, const BatchSettings& settings, 
     throw std::invalid_argument("batchRollout: finalStates and failedStep are required");
   }
   BatchStats stats;
-  stats.simd = settings.simd ? selectSimdTarget(*settings.simd, "BatchSettings.simd") : selectSimdTarget();
+  const char* simdSource = settings.simd ? "BatchSettings.simd" : "BACKSUB_SIMD";
+  stats.simd = settings.simd ? selectSimdTarget(*settings.simd, simdSource) : selectSimdTarget();
+  if (stats.simd == SimdTarget::kScalar) {  // instances are the lanes: there is no 1-lane kernel
+    throw InputError(std::string(simdSource) + ": the batch rollout runs sse2 or avx2 lanes, not scalar");
+  }
   const std::size_t groups = (model.size() + static_cast<std::size_t>(simdLanes(stats.simd)) - 1) /
                              static_cast<std::size_t>(simdLanes(stats.simd));
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());

@@ -19,7 +19,14 @@ DenseSolver denseSolver(Method method) {
 }  // namespace
 
 Evaluator::Evaluator(const Model& model, Method method)
-    : model_(&model), method_(method), ws_(model) {
+    : Evaluator(model, method,
+                method == Method::kBackSubstitution ? selectSimdTarget() : SimdTarget::kScalar) {}
+
+Evaluator::Evaluator(const Model& model, Method method, SimdTarget simd)
+    : model_(&model),
+      method_(method),
+      simd_(method == Method::kBackSubstitution ? selectSimdTarget(simd, "Evaluator simd") : SimdTarget::kScalar),
+      ws_(model) {
   if (method != Method::kBackSubstitution) full_ = std::make_unique<FullMatrixWorkspace>(model);
 }
 
@@ -27,7 +34,7 @@ void Evaluator::derivatives(const Eigen::VectorXd& x, Eigen::VectorXd* xDot) {
   if (full_) {
     fullMatrixDerivatives(*model_, *full_, denseSolver(method_), x, xDot);
   } else {
-    backsub::derivatives(*model_, ws_, x, xDot);
+    backsub::derivatives(*model_, ws_, x, xDot, simd_);
   }
 }
 
@@ -36,7 +43,7 @@ const Eigen::VectorXd& Evaluator::accelerations(const Eigen::VectorXd& x) {
     fullMatrixAccelerations(*model_, *full_, denseSolver(method_), x);
     return full_->acc;
   }
-  backsub::accelerations(*model_, ws_, x);
+  backsub::accelerations(*model_, ws_, x, simd_);
   return ws_.acc;
 }
 

@@ -27,9 +27,11 @@ backsub_runtime_test(runtime_tests
   test_mrp.cpp
   test_scalar_types.cpp
   test_batch.cpp
+  test_effector_lanes.cpp
   # Failure messages name methods as the command line does.
   ${PROJECT_SOURCE_DIR}/apps/method_names.cpp)
-target_include_directories(runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+# test_effector_lanes.cpp calls the kernels' sine and cosine (runtime/src/batch/kernel.h).
+target_include_directories(runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/runtime/src)
 find_package(Threads REQUIRED)
 target_link_libraries(runtime_tests PRIVATE Threads::Threads)
 
@@ -57,3 +59,13 @@ target_compile_definitions(backsub_scenario_tests PRIVATE
 backsub_strict_warnings(backsub_scenario_tests)
 gtest_discover_tests(backsub_scenario_tests TEST_PREFIX "scenario." PROPERTIES TIMEOUT 60)
 
+
+# The equivalence suite on every SIMD path of the derivative path, forced through BACKSUB_SIMD
+# (docs/simd-dispatch.md); a path this CPU cannot run is reported as skipped.
+foreach(target scalar sse2 avx2)
+  add_test(NAME runtime.equivalence_on_${target}
+           COMMAND runtime_tests --gtest_filter=Equivalence.*:MassMatrix.*:EffectorLanes.*)
+  set_tests_properties(runtime.equivalence_on_${target} PROPERTIES
+    ENVIRONMENT BACKSUB_SIMD=${target} TIMEOUT 300
+    SKIP_REGULAR_EXPRESSION "this CPU does not support")
+endforeach()

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>  // the closed-form 3x3 inverse
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -17,6 +18,7 @@
 
 #include <backsub/model.h>
 #include <backsub/mrp.h>
+#include <backsub/simd.h>
 
 namespace backsub {
 
@@ -48,6 +50,9 @@ struct WorkspaceTpl {
   VectorX<Scalar> acc;
   // Every body's back-substitution terms, by StateLayout block (the hub's first).
   typename detail::TermsTuple<Scalar, gen::EffectorTypes>::type backSub;
+  // The SIMD lanes' ab and c (double workspaces only): block b's from laneTermsOffset[b].
+  std::vector<Scalar> laneTerms;
+  std::array<std::size_t, StateLayout::kNumBlocks> laneTermsOffset{};
 };
 using Workspace = WorkspaceTpl<double>;
 
@@ -58,6 +63,14 @@ void checkStateSize(const ModelTpl<Scalar>& model, Eigen::Index size);
 // Fills ws.acc by back-substitution. Allocation-free.
 template <typename Scalar>
 void accelerations(const ModelTpl<Scalar>& model, WorkspaceTpl<Scalar>& ws, const VectorX<Scalar>& x);
+
+// The same with each type's effectors evaluated simdLanes(target) at a time by the SIMD kernels
+// (docs/simd-dispatch.md); kScalar is the template above. Equal to it to rounding, not bit for
+// bit (the effectors' terms are summed in another order). Allocation-free. Throws InputError
+// when this CPU cannot run `target`.
+void accelerations(const Model& model, Workspace& ws, const Eigen::VectorXd& x, SimdTarget target);
+void derivatives(const Model& model, Workspace& ws, const Eigen::VectorXd& x, Eigen::VectorXd* xDot,
+                 SimdTarget target);
 
 // xDot = dx/dt by back-substitution (xDot is resized if needed). Allocation-free when sized.
 template <typename Scalar>
@@ -81,6 +94,16 @@ void stateDerivative(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
                      const VectorX<Scalar>& acc, VectorX<Scalar>* xDot);
 
 namespace detail {
+// The hub's blocks: every body's terms summed, the external loads in vecTrans and vecRot.
+template <typename Scalar>
+struct HubSums {
+  Eigen::Matrix<Scalar, 3, 3> A, B, C, D;
+  Eigen::Matrix<Scalar, 3, 1> vecTrans, vecRot;
+};
+// [rDDot_BN_B; omegaDot_BN_B] from the hub's blocks: the Schur complement.
+template <typename Scalar>
+Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s);
+
 // acc's first three entries: the gravity-free rDDot_BN_B in, rDDot_BN_N with gravity out.
 template <typename Scalar>
 void toInertialHubAcceleration(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,

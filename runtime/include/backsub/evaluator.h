@@ -8,6 +8,7 @@
 #include <backsub/dynamics.h>
 #include <backsub/full_matrix.h>
 #include <backsub/model.h>
+#include <backsub/simd.h>
 
 namespace backsub {
 
@@ -15,8 +16,11 @@ enum class Method { kBackSubstitution, kHouseholderQR, kColPivHouseholderQR, kPa
 
 class Evaluator {
  public:
-  // Keeps a reference to `model`, which must outlive the evaluator.
+  // Keeps a reference to `model`, which must outlive the evaluator. Back-substitution runs on
+  // the SIMD target selectSimdTarget() picks (BACKSUB_SIMD, else the widest this CPU runs), or on
+  // the one given (InputError when this CPU cannot run it).
   explicit Evaluator(const Model& model, Method method = Method::kBackSubstitution);
+  Evaluator(const Model& model, Method method, SimdTarget simd);
 
   // Allocation-free for back-substitution; Eigen's dense solve() allocates a temporary.
   void derivatives(const Eigen::VectorXd& x, Eigen::VectorXd* xDot);
@@ -25,10 +29,12 @@ class Evaluator {
 
   const Model& model() const { return *model_; }
   Method method() const { return method_; }
+  SimdTarget simd() const { return simd_; }  // kScalar for the dense methods
 
  private:
   const Model* model_;
   Method method_;
+  SimdTarget simd_;
   Workspace ws_;
   std::unique_ptr<FullMatrixWorkspace> full_;  // only for the dense methods
 };

@@ -10,6 +10,7 @@
 #include <tuple>
 #include <type_traits>
 #include <utility>
+#include <new>
 #include <vector>
 
 #include <backsub/generated/registry.h>
@@ -36,6 +37,25 @@ struct EffectorTypeLoop<gen::EffectorTypeList<Ts...>> {
 };
 
 // The parameters and constants of every body of one generated type (the hub's store has one).
+// Effectors per structure-of-arrays group: the doubles of the widest SIMD target (AVX2).
+inline constexpr std::size_t kLaneGroup = 4;
+inline constexpr std::size_t kLaneAlignment = 64;  // a cache line; a multiple of every register
+
+// Allocates at kLaneAlignment, so that a lane group can be read as batches in place.
+template <typename T>
+struct LaneAllocator {
+  using value_type = T;
+  LaneAllocator() = default;
+  template <typename U>
+  LaneAllocator(const LaneAllocator<U>&) {}
+  T* allocate(std::size_t n) {
+    return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(kLaneAlignment)));
+  }
+  void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(kLaneAlignment)); }
+  friend bool operator==(const LaneAllocator&, const LaneAllocator&) { return true; }
+  friend bool operator!=(const LaneAllocator&, const LaneAllocator&) { return false; }
+};
+
 template <typename Scalar, template <typename> class T>
 struct TypeStore {
   using Type = T<Scalar>;
@@ -43,7 +63,45 @@ struct TypeStore {
   static constexpr int kBlock = blockOf<T>();  // in StateLayout::blocks()
   std::vector<typename Type::Params> params;
   std::vector<typename Type::Constants> constants;  // Type::precompute(params[i])
+  // The same values structure-of-arrays for the SIMD lanes (double models only): groups of
+  // kLaneGroup effectors, each group every laneScalars() entry in turn, kLaneGroup lanes per
+  // entry. A group's unused lanes hold copies of its first effector (valid values, results unused).
+  // A group is then, byte for byte, the Params and Constants of Type over 4-lane batches.
+  std::vector<Scalar, LaneAllocator<Scalar>> lanes;
 };
+
+// Calls f(scalar) for every scalar a type's generated functions read, in the order of
+// TypeStore::lanes: the parameters (visitParams order, matrices column-major), then the hoisted
+// constants.
+template <template <typename> class T, typename S, typename P, typename K, class F>
+void visitLaneScalars(P& params, K& constants, F&& f) {
+  T<S>::visitParams(params, [&](const char*, gen::ParamRule, auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, S>) {
+      f(v);
+    } else {
+      for (Eigen::Index i = 0; i < v.size(); ++i) f(v.data()[i]);
+    }
+  });
+  for (Eigen::Index i = 0; i < constants.c.size(); ++i) f(constants.c.data()[i]);
+}
+
+// How many scalars visitLaneScalars visits for type T, and how many of them are parameters.
+template <template <typename> class T>
+std::size_t laneScalars() {
+  static const std::size_t n = [] {
+    typename T<double>::Params p;
+    typename T<double>::Constants k;
+    std::size_t count = 0;
+    visitLaneScalars<T, double>(p, k, [&](const double&) { ++count; });
+    return count;
+  }();
+  return n;
+}
+template <template <typename> class T>
+std::size_t laneParamScalars() {
+  return laneScalars<T>() - static_cast<std::size_t>(
+      decltype(std::declval<typename T<double>::Constants>().c)::RowsAtCompileTime);
+}
 
 template <typename Scalar, typename List>
 struct StoreTuple;
@@ -194,6 +252,21 @@ class ModelTpl {
     s.params.push_back(params);
     s.constants.emplace_back();
     T<Scalar>::precompute(params, &s.constants.back());
+    if constexpr (std::is_same_v<Scalar, double>) {
+      const std::size_t lane = (s.params.size() - 1) % detail::kLaneGroup;
+      const std::size_t entries = detail::laneScalars<T>();
+      if (lane == 0) s.lanes.resize(s.lanes.size() + entries * detail::kLaneGroup);
+      double* group = s.lanes.data() + s.lanes.size() - entries * detail::kLaneGroup;
+      std::size_t e = 0;
+      detail::visitLaneScalars<T, double>(s.params.back(), s.constants.back(), [&](const double& v) {
+        double* entry = group + (e++) * detail::kLaneGroup;
+        if (lane == 0) {
+          for (std::size_t l = 0; l < detail::kLaneGroup; ++l) entry[l] = v;
+        } else {
+          entry[lane] = v;
+        }
+      });
+    }
   }
 
   Stores stores_;

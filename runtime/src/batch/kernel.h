@@ -38,4 +38,62 @@ struct BatchJob {
 void runBatchGroupsSse2(const BatchJob& job, unsigned worker);
 void runBatchGroupsAvx2(const BatchJob& job, unsigned worker);
 
+// The derivative path's effector lanes (effector_lanes.h): one instance, the effectors of each
+// type evaluated a register's width at a time. One effector type's part, as plain data.
+struct LaneBlock {
+  const double* lanes = nullptr;  // TypeStore::lanes
+  std::size_t entries = 0;        // laneScalars() of the type
+  std::size_t paramEntries = 0;   // laneParamScalars() of the type
+  std::size_t count = 0;          // effectors of this type
+  std::ptrdiff_t state = 0;         // state index of the first effector's coordinates
+  std::ptrdiff_t acceleration = 0;  // acceleration index of the first effector's first coordinate
+  double* terms = nullptr;  // scratch for ab and c, laneTermsSize(count, numCoords) doubles
+};
+struct LaneInput {
+  const double* x = nullptr;  // the state vector
+  const LaneBlock* blocks = nullptr;  // by StateLayout block (the hub's, index 0, is not read)
+};
+// Doubles of LaneBlock::terms for `count` effectors of `numCoords` coordinates.
+inline std::size_t laneTermsSize(std::size_t count, int numCoords) {
+  const std::size_t groups = (count + kLaneGroup - 1) / kLaneGroup;
+  return groups * kLaneGroup * 7 * static_cast<std::size_t>(numCoords);
+}
+// The hub-block entries the kernels sum, in the order of their sums: A and D are symmetric and
+// C = B^T (common.h), so only A's and D's upper triangles, B, vecTrans and vecRot; the generic
+// code mirrors the rest once. `t` is a BackSubTerms or a HubSums; f(entry, index).
+inline constexpr int kHubSumEntries = 27;
+// (Unrolled: on the lanes this runs once per register of effectors.)
+template <class Terms, class F>
+inline void forEachSummedEntry(Terms& t, F&& f) {
+  int k = 0;
+#pragma GCC unroll 3
+  for (int j = 0; j < 3; ++j) {
+#pragma GCC unroll 3
+    for (int i = 0; i <= j; ++i) f(t.A(i, j), k++);
+  }
+#pragma GCC unroll 3
+  for (int j = 0; j < 3; ++j) {
+#pragma GCC unroll 3
+    for (int i = 0; i <= j; ++i) f(t.D(i, j), k++);
+  }
+#pragma GCC unroll 9
+  for (int i = 0; i < 9; ++i) f(t.B.data()[i], k++);
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) f(t.vecTrans(i), k++);
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) f(t.vecRot(i), k++);
+}
+
+// Phase 1: every effector's terms; adds their contributions to the hub's blocks into `sums`
+// and keeps ab and c in each block's `terms`.
+void effectorLaneSumsSse2(const LaneInput& in, double* sums);
+void effectorLaneSumsAvx2(const LaneInput& in, double* sums);
+// Phase 2: qDDot = ab [rDDot_BN_B; omegaDot_BN_B] + c of every effector, written into acc.
+void effectorLaneAccelerationsSse2(const LaneInput& in, const double* hubAcc, double* acc);
+void effectorLaneAccelerationsAvx2(const LaneInput& in, const double* hubAcc, double* acc);
+
+// The kernels' sine and cosine (xsimd's), for their accuracy test: n angles, n a multiple of 4.
+void laneSinCosSse2(const double* angle, std::size_t n, double* sin, double* cos);
+void laneSinCosAvx2(const double* angle, std::size_t n, double* sin, double* cos);
+
 }  // namespace backsub::detail

@@ -11,9 +11,17 @@ namespace backsub {
 template <typename Scalar>
 WorkspaceTpl<Scalar>::WorkspaceTpl(const ModelTpl<Scalar>& model)
     : acc(VectorX<Scalar>::Zero(model.layout().numAccelerations())) {
+  std::size_t lanes = 0;
   model.forEachStore([&](const auto& s) {
-    std::get<std::decay_t<decltype(s)>::kBlock>(backSub).resize(s.params.size());
+    using Store = std::decay_t<decltype(s)>;
+    std::get<Store::kBlock>(backSub).resize(s.params.size());
+    if constexpr (std::is_same_v<Scalar, double>) {
+      laneTermsOffset[Store::kBlock] = lanes;
+      const std::size_t groups = (s.params.size() + detail::kLaneGroup - 1) / detail::kLaneGroup;
+      lanes += groups * detail::kLaneGroup * 7 * static_cast<std::size_t>(Store::kN);
+    }
   });
+  laneTerms.resize(lanes);
 }
 
 template <typename Scalar>
@@ -32,6 +40,16 @@ void setNegativeZero(Matrix* m) {
   m->setConstant(-typename Matrix::Scalar(0));
 }
 
+template <typename Scalar>
+void checkWorkspace(const ModelTpl<Scalar>& model, const WorkspaceTpl<Scalar>& ws, const VectorX<Scalar>& x) {
+  checkStateSize(model, x.size());
+  if (ws.acc.size() != model.layout().numAccelerations()) {
+    throw std::invalid_argument("workspace was sized for another model (" +
+                                std::to_string(ws.acc.size()) + " accelerations, the model has " +
+                                std::to_string(model.layout().numAccelerations()) + ")");
+  }
+}
+
 template <typename Scalar, typename Store>
 auto& termsOf(WorkspaceTpl<Scalar>& ws, const Store&) {
   return std::get<Store::kBlock>(ws.backSub);
@@ -42,47 +60,28 @@ template <typename Scalar>
 void accelerations(const ModelTpl<Scalar>& model, WorkspaceTpl<Scalar>& ws, const VectorX<Scalar>& x) {
   using Vec3S = Eigen::Matrix<Scalar, 3, 1>;
   using Mat3S = Eigen::Matrix<Scalar, 3, 3>;
-  checkStateSize(model, x.size());
-  if (ws.acc.size() != model.layout().numAccelerations()) {
-    throw std::invalid_argument("workspace was sized for another model (" +
-                                std::to_string(ws.acc.size()) + " accelerations, the model has " +
-                                std::to_string(model.layout().numAccelerations()) + ")");
-  }
+  detail::checkWorkspace(model, ws, x);
   const Vec3S omega_BN_B = x.template segment<3>(StateLayout::kRate);
 
   // The hub's blocks: every body's terms summed; the external loads act on the hub at B.
-  Mat3S A, B, C, D;
-  for (Mat3S* m : {&A, &B, &C, &D}) detail::setNegativeZero(m);
-  Vec3S vecTrans = model.externalForce_B();
-  Vec3S vecRot = model.externalTorque_B();
+  detail::HubSums<Scalar> sum;
+  for (Mat3S* m : {&sum.A, &sum.B, &sum.C, &sum.D}) detail::setNegativeZero(m);
+  sum.vecTrans = model.externalForce_B();
+  sum.vecRot = model.externalTorque_B();
   forEachBodyState(model, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
     using Type = typename std::decay_t<decltype(s)>::Type;
     auto& terms = detail::termsOf(ws, s)[i];
     Type::backSubstitution(s.params[i], s.constants[i], q, qDot, omega_BN_B, &terms);
-    A += terms.A;
-    B += terms.B;
-    C += terms.C;
-    D += terms.D;
-    vecTrans += terms.vecTrans;
-    vecRot += terms.vecRot;
+    sum.A += terms.A;
+    sum.B += terms.B;
+    sum.C += terms.C;
+    sum.D += terms.D;
+    sum.vecTrans += terms.vecTrans;
+    sum.vecRot += terms.vecRot;
   });
 
-  // Schur complement (paper eqs. 51-52). A is the system mass times identity plus the effectors'
-  // couplings and the Schur complement is an inertia: both are well conditioned 3x3 matrices, for
-  // which Eigen's closed-form fixed-size inverse is exact to rounding and far cheaper than a
-  // pivoted factorization.
-  const Mat3S Ainv = A.inverse();
-  const Mat3S Ainv_B = Ainv * B;
-  const Vec3S Ainv_vecTrans = Ainv * vecTrans;
-  const Mat3S schur = D - C * Ainv_B;
-  const Vec3S omegaDot_BN_B = schur.inverse() * (vecRot - C * Ainv_vecTrans);
-  const Vec3S rDDot_BN_B = Ainv_vecTrans - Ainv_B * omegaDot_BN_B;
-
-  Eigen::Matrix<Scalar, 6, 1> hubAcc;  // the order of BackSubTerms::ab's columns
-  hubAcc.template head<3>() = rDDot_BN_B;
-  hubAcc.template tail<3>() = omegaDot_BN_B;
-  ws.acc.template segment<3>(StateLayout::kLinearAcceleration) = rDDot_BN_B;
-  ws.acc.template segment<3>(StateLayout::kAngularAcceleration) = omegaDot_BN_B;
+  const Eigen::Matrix<Scalar, 6, 1> hubAcc = detail::solveHub(sum);  // BackSubTerms::ab's columns
+  ws.acc.template head<6>() = hubAcc;
   model.forEachStore([&](const auto& s) {
     constexpr int N = std::decay_t<decltype(s)>::kN;
     if constexpr (N > 0) {
@@ -157,6 +156,24 @@ Eigen::Matrix<Scalar, 3, 1> gravity_N(const ModelTpl<Scalar>& model, const Vecto
 }
 
 namespace detail {
+template <typename Scalar>
+Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s) {
+  using Vec3S = Eigen::Matrix<Scalar, 3, 1>;
+  using Mat3S = Eigen::Matrix<Scalar, 3, 3>;
+  // Schur complement (paper eqs. 51-52). A is the system mass times identity plus the effectors'
+  // couplings and the Schur complement is an inertia: both are well conditioned 3x3 matrices, for
+  // which Eigen's closed-form fixed-size inverse is exact to rounding and far cheaper than a
+  // pivoted factorization.
+  const Mat3S Ainv = s.A.inverse();
+  const Mat3S Ainv_B = Ainv * s.B;
+  const Vec3S Ainv_vecTrans = Ainv * s.vecTrans;
+  const Mat3S schur = s.D - s.C * Ainv_B;
+  Eigen::Matrix<Scalar, 6, 1> hubAcc;
+  hubAcc.template tail<3>() = schur.inverse() * (s.vecRot - s.C * Ainv_vecTrans);
+  hubAcc.template head<3>() = Ainv_vecTrans - Ainv_B * hubAcc.template tail<3>();
+  return hubAcc;
+}
+
 template <typename Scalar>
 void toInertialHubAcceleration(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
                                VectorX<Scalar>* acc) {

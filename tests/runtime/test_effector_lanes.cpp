@@ -1,0 +1,179 @@
+// The derivative path's SIMD effector lanes against the scalar template, on every target this CPU
+// runs, and the accuracy of the lanes' sine and cosine against long double references.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <backsub/backsub.h>
+#include <backsub/errors.h>
+
+#include "batch/kernel.h"
+#include "effector_cases.h"
+#include "random_system.h"
+
+namespace backsub {
+namespace {
+
+using namespace testsupport;
+
+constexpr SimdTarget kTargets[] = {SimdTarget::kScalar, SimdTarget::kSse2, SimdTarget::kAvx2};
+
+void skipUnlessSupported(SimdTarget t) {
+  if (!cpuSupports(t)) GTEST_SKIP() << "this CPU does not run " << simdTargetName(t);
+}
+
+// |a - b| / |b| over the vector, with the largest entry as scale (the accelerations mix units).
+double relativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+}
+
+class EffectorLanes : public ::testing::TestWithParam<SimdTarget> {};
+INSTANTIATE_TEST_SUITE_P(, EffectorLanes, ::testing::ValuesIn(kTargets),
+                         [](const auto& info) { return std::string(simdTargetName(info.param)); });
+
+// Every count from 0 to 9 of every type: full lane groups, partial ones of every width, none.
+TEST_P(EffectorLanes, MatchTheScalarPathForEveryTypeAndCount) {
+  skipUnlessSupported(GetParam());
+  Rng rng(20261216);
+  double worst = 0;
+  for (int n = 0; n <= 9; ++n) {
+    for (int trial = 0; trial < 3; ++trial) {
+      Model sc = randomSpacecraft(rng, countsOfEach(n));
+      if (trial == 1) sc.setExternalLoads(uniformVector(rng, 50.0), uniformVector(rng, 20.0));
+      if (trial == 2) sc.setGravity(3.986004415e14);
+      Eigen::VectorXd x = randomState(sc, rng);
+      if (trial == 2) x.segment<3>(StateLayout::kPosition) = Vec3(7.0e6, -1.0e6, 2.0e5);
+      Workspace scalarWs(sc), lanesWs(sc);
+      accelerations(sc, scalarWs, x);
+      accelerations(sc, lanesWs, x, GetParam());
+      ASSERT_TRUE(scalarWs.acc.allFinite());
+      const double d = relativeDifference(lanesWs.acc, scalarWs.acc);
+      worst = std::max(worst, d);
+      EXPECT_LT(d, 1e-13) << n << " of each type, trial " << trial;
+      if (GetParam() == SimdTarget::kScalar) {
+        EXPECT_EQ(lanesWs.acc, scalarWs.acc);
+      }
+    }
+  }
+  RecordProperty("worst_relative_difference", std::to_string(worst));
+}
+
+TEST_P(EffectorLanes, DerivativesCarryTheSameAccelerations) {
+  skipUnlessSupported(GetParam());
+  Rng rng(11);
+  Model sc = randomSpacecraft(rng, countsOfEach(3));
+  const Eigen::VectorXd x = randomState(sc, rng);
+  Eigen::VectorXd scalar, lanes;
+  Evaluator(sc, Method::kBackSubstitution, SimdTarget::kScalar).derivatives(x, &scalar);
+  Evaluator evaluator(sc, Method::kBackSubstitution, GetParam());
+  EXPECT_EQ(evaluator.simd(), GetParam());
+  evaluator.derivatives(x, &lanes);
+  EXPECT_LT(relativeDifference(lanes, scalar), 1e-13);
+}
+
+TEST(EffectorLanesSelection, BackSubstitutionDefaultsToTheWidestTargetUnlessForced) {
+  Rng rng(1);
+  const Model sc = randomSpacecraft(rng, countsOfEach(1));
+  const char* before = std::getenv("BACKSUB_SIMD");
+  const std::string saved = before ? before : "";
+  unsetenv("BACKSUB_SIMD");
+  const SimdTarget widest = cpuSupports(SimdTarget::kAvx2) ? SimdTarget::kAvx2 : SimdTarget::kSse2;
+  EXPECT_EQ(Evaluator(sc).simd(), widest);
+  EXPECT_EQ(Evaluator(sc, Method::kLDLT).simd(), SimdTarget::kScalar);
+  setenv("BACKSUB_SIMD", "scalar", 1);
+  EXPECT_EQ(Evaluator(sc).simd(), SimdTarget::kScalar);
+  setenv("BACKSUB_SIMD", "neon", 1);
+  try {
+    Evaluator e(sc);
+    ADD_FAILURE() << "BACKSUB_SIMD=neon was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("BACKSUB_SIMD"), std::string::npos) << e.what();
+  }
+  if (before) {
+    setenv("BACKSUB_SIMD", saved.c_str(), 1);
+  } else {
+    unsetenv("BACKSUB_SIMD");
+  }
+}
+
+// The generated code's sin and cos on lanes are xsimd's. Users reach |theta| up to about 1e4
+// rad (a free spinning wheel over a long run); the reference is the x87 long double result. What
+// the dynamics needs is the absolute error: sin and cos enter as rotation-matrix entries, whose
+// scale is 1, so one ulp of 1.0 is working precision. The relative error is reported too: near
+// the zeros of sin and cos xsimd's range reduction (Cody-Waite, three parts) leaves values of
+// order 1e-15 with few correct digits, harmless as an entry of a rotation matrix
+// (docs/simd-dispatch.md has the measurements, with SLEEF's for comparison).
+struct SinCosError {
+  double sinAbs = 0, cosAbs = 0;    // max |value - reference|
+  double sinUlps = 0, cosUlps = 0;  // max |value - reference| / ulp(reference)
+};
+
+void update(double value, long double reference, double* abs, double* ulps) {
+  const double r = static_cast<double>(reference);
+  const double ulp = std::nextafter(std::fabs(r), std::numeric_limits<double>::infinity()) - std::fabs(r);
+  const double e = static_cast<double>(std::fabs(static_cast<long double>(value) - reference));
+  *abs = std::max(*abs, e);
+  *ulps = std::max(*ulps, e / ulp);
+}
+
+SinCosError sinCosError(void (*f)(const double*, std::size_t, double*, double*)) {
+  Rng rng(3);
+  std::vector<double> angle;
+  for (const double range : {1.0, 10.0, 100.0, 1e3, 1e4}) {
+    for (int i = 0; i < 40000; ++i) angle.push_back(uniform(rng, -range, range));
+  }
+  for (int k = -6000; k <= 6000; ++k) {  // at and next to multiples of pi/2 up to 9425 rad
+    angle.push_back(k * 1.5707963267948966);
+    angle.push_back(std::nextafter(k * 1.5707963267948966, 1e9));
+  }
+  while (angle.size() % 4 != 0) angle.push_back(0.5);
+  std::vector<double> s(angle.size()), c(angle.size());
+  f(angle.data(), angle.size(), s.data(), c.data());
+  SinCosError e;
+  for (std::size_t i = 0; i < angle.size(); ++i) {
+    const long double a = angle[i];
+    update(s[i], sinl(a), &e.sinAbs, &e.sinUlps);
+    update(c[i], cosl(a), &e.cosAbs, &e.cosUlps);
+  }
+  return e;
+}
+
+void stdSinCos(const double* angle, std::size_t n, double* s, double* c) {
+  for (std::size_t i = 0; i < n; ++i) {
+    s[i] = std::sin(angle[i]);
+    c[i] = std::cos(angle[i]);
+  }
+}
+
+void print(const char* name, const SinCosError& e) {
+  std::cout << name << ": sin " << e.sinAbs << " abs, " << e.sinUlps << " ulp; cos " << e.cosAbs
+            << " abs, " << e.cosUlps << " ulp\n";
+}
+
+TEST(EffectorLanesSinCos, AreWithinOneUlpOfOneUpTo1e4Radians) {
+  const double ulpOfOne = std::numeric_limits<double>::epsilon();
+  const SinCosError glibc = sinCosError(&stdSinCos);
+  print("std::sin/cos", glibc);
+  struct Kernel {
+    SimdTarget target;
+    void (*f)(const double*, std::size_t, double*, double*);
+  };
+  for (const Kernel k : {Kernel{SimdTarget::kSse2, &detail::laneSinCosSse2},
+                         Kernel{SimdTarget::kAvx2, &detail::laneSinCosAvx2}}) {
+    if (!cpuSupports(k.target)) continue;
+    const SinCosError e = sinCosError(k.f);
+    print(simdTargetName(k.target), e);
+    RecordProperty(std::string(simdTargetName(k.target)) + "_max_abs_error",
+                   std::to_string(std::max(e.sinAbs, e.cosAbs)));
+    EXPECT_LE(e.sinAbs, ulpOfOne) << simdTargetName(k.target);
+    EXPECT_LE(e.cosAbs, ulpOfOne) << simdTargetName(k.target);
+  }
+}
+
+}  // namespace
+}  // namespace backsub
