@@ -6,7 +6,8 @@ BACKSUB_PACKAGES=(cmake g++ make libeigen3-dev nlohmann-json3-dev libgtest-dev l
   python3 python3-sympy python3-jinja2 python3-numpy python3-pytest python3-matplotlib
   pybind11-dev python3-pybind11 python3-pandas python3-scipy
   libxsimd-dev libnetcdf-dev python3-netcdf4 python3-xarray
-  python3-dask python3-distributed python3-tqdm)
+  python3-dask python3-distributed python3-tqdm
+  libmujoco-dev)
 # The sanitizer and fuzzing build (scripts/sanitize.sh, the "sanitize" CMake preset) needs clang;
 # the default build does not.
 if [ "${BACKSUB_SANITIZE:-0}" = 1 ]; then
