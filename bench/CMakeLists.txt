@@ -1,8 +1,13 @@
 find_package(benchmark REQUIRED)
 
-add_executable(backsub_bench backsub_bench.cpp batch_bench.cpp)
+# MuJoCo as a peer engine (docs/mujoco-peer.md); tests/peer may have added it already.
+if(NOT TARGET backsub_mujoco_peer)
+  add_subdirectory(peer)
+endif()
+
+add_executable(backsub_bench backsub_bench.cpp batch_bench.cpp mujoco_bench.cpp)
 target_include_directories(backsub_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-target_link_libraries(backsub_bench PRIVATE backsub::backsub benchmark::benchmark)
+target_link_libraries(backsub_bench PRIVATE backsub::backsub backsub_mujoco_peer benchmark::benchmark)
 backsub_strict_warnings(backsub_bench)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bench_config)
 target_compile_definitions(backsub_bench PRIVATE

@@ -5,6 +5,8 @@
 #include <backsub/full_matrix.h>
 #include <backsub/scenario.h>
 
+#include "bench_spacecraft.h"
+
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
@@ -17,60 +19,13 @@
 namespace {
 
 using backsub::Method;
-using backsub::gen::HingedRigidBody;
-using backsub::gen::LinearSpringMassDamper;
-
-Eigen::Matrix3d randomRotation(std::mt19937_64& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  return Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
-}
-
-// Plausible hardware: 750 kg hub, 50-100 kg panels 1-2 m out, 5-20 kg slosh masses.
-backsub::Model makeSpacecraft(int numPanels, int numSlosh, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  backsub::HubParams hub;
-  hub.mass = 750.0;
-  hub.I_Bc_B = Eigen::Vector3d(900.0, 800.0, 600.0).asDiagonal();
-  hub.r_BcB_B = Eigen::Vector3d(0.01, -0.02, 0.05);
-  backsub::Model sc(hub);
-  for (int i = 0; i < numPanels; ++i) {
-    HingedRigidBody<double>::Params p;
-    p.mass = 50.0 + 50.0 * u(rng);
-    p.I_Sc_S = Eigen::Vector3d(40.0 + 10.0 * u(rng), 30.0 + 10.0 * u(rng), 30.0 + 10.0 * u(rng))
-                   .asDiagonal();
-    p.d = 1.0 + u(rng);
-    p.k = 100.0 + 400.0 * u(rng);
-    p.c = 5.0 * u(rng);
-    p.r_HB_B = Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
-    p.dcm_HB = randomRotation(rng);
-    sc.add<HingedRigidBody>(p);
-  }
-  for (int j = 0; j < numSlosh; ++j) {
-    LinearSpringMassDamper<double>::Params p;
-    p.mass = 5.0 + 15.0 * u(rng);
-    p.k = 50.0 + 150.0 * u(rng);
-    p.c = 2.0 * u(rng);
-    p.r_PB_B = Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 0.5;
-    p.p_hat_B = Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
-    sc.add<LinearSpringMassDamper>(p);
-  }
-  return sc;
-}
-
-Eigen::VectorXd makeState(const backsub::Model& sc, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  backsub::HubState hub;
-  hub.r_BN_N = Eigen::Vector3d(7.0e6, 1.0e5, -2.0e5);
-  hub.v_BN_N = Eigen::Vector3d(0.0, 7.5e3, 10.0);
-  hub.sigma_BN = Eigen::Vector3d(0.1, -0.2, 0.3);
-  hub.omega_BN_B = Eigen::Vector3d(0.05, -0.03, 0.08);
-  Eigen::VectorXd x = sc.layout().pack(hub);
-  for (Eigen::Index i = backsub::StateLayout::kHubSize; i < x.size(); ++i) x[i] = 0.05 * u(rng);
-  return x;
-}
+using backsub::bench::grid;
+using backsub::bench::kSeed;
+using backsub::bench::makeSpacecraft;
+using backsub::bench::makeState;
 
 void derivativeEvaluation(benchmark::State& state, Method method) {
-  std::mt19937_64 rng(20261213);
+  std::mt19937_64 rng(kSeed);
   const backsub::Model sc =
       makeSpacecraft(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), rng);
   const Eigen::VectorXd x = makeState(sc, rng);
@@ -85,7 +40,7 @@ void derivativeEvaluation(benchmark::State& state, Method method) {
 }
 
 void rk4Step(benchmark::State& state) {
-  std::mt19937_64 rng(20261213);
+  std::mt19937_64 rng(kSeed);
   const backsub::Model sc =
       makeSpacecraft(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), rng);
   Eigen::VectorXd x = makeState(sc, rng);
@@ -135,14 +90,6 @@ void buildModel(benchmark::State& state) {
     benchmark::DoNotOptimize(&model);
   }
   state.SetComplexityN(state.range(0));
-}
-
-std::vector<std::pair<int, int>> grid() {
-  std::vector<std::pair<int, int>> cells;
-  for (int ns = 0; ns <= 10; ++ns)
-    for (int np = 0; np <= 10; ++np) cells.emplace_back(ns, np);
-  for (int n : {20, 50, 100}) cells.emplace_back(n, n);
-  return cells;
 }
 
 const bool registered = [] {

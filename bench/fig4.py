@@ -1,5 +1,6 @@
-"""Runs backsub_bench over the paper's grid and writes fig4.csv, the speed-up heatmap (Fig. 4)
-and a log-log plot of time against the number of effectors.
+"""Runs backsub_bench over the paper's grid and writes fig4.csv, the speed-up heatmaps (Fig. 4
+against the full-matrix HouseholderQR baseline; the same against MuJoCo's mj_forward) and a
+log-log plot of time against the number of effectors.
 
     /usr/bin/python3 bench/fig4.py --bench build/bench/backsub_bench --out bench/results
 (or `cmake --build build --target fig4`). Progress is the benchmark's own line per case.
@@ -18,13 +19,17 @@ from pathlib import Path
 
 METHODS = ["BackSubstitution", "FullMatrixHouseholderQR", "FullMatrixColPivQR", "FullMatrixLU",
            "FullMatrixLDLT"]
+# The peer engine on the same spacecraft (docs/mujoco-peer.md): mj_forward, and only the stages
+# the accelerations need.
+PEERS = ["MuJoCoForward", "MuJoCoSmoothDynamics"]
+ALL = METHODS + PEERS
 
 
 def run_benchmarks(bench: str, min_time: float) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "bench.json"
         cmd = [bench, f"--benchmark_min_time={min_time}", f"--benchmark_out={out}",
-               "--benchmark_filter=^(" + "|".join(METHODS) + ")/",
+               "--benchmark_filter=^(" + "|".join(ALL) + ")/",
                "--benchmark_out_format=json"]
         print("running:", " ".join(cmd), file=sys.stderr)
         subprocess.run(cmd, check=True, stdout=sys.stderr)
@@ -35,7 +40,7 @@ def table(results: dict) -> dict:
     times = {}
     for b in results["benchmarks"]:
         parts = b["name"].split("/")
-        if parts[0] in METHODS and len(parts) == 3:
+        if parts[0] in ALL and len(parts) == 3:
             assert b["time_unit"] == "ns"
             times[(int(parts[1]), int(parts[2]), parts[0])] = b["real_time"]
     return times
@@ -46,12 +51,14 @@ def write_csv(times: dict, path: Path):
     tmp = path.with_suffix(".tmp")
     with tmp.open("w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["Ns", "Np", *[f"{m}_ns" for m in METHODS], "speedup_householder_qr",
-                    "speedup_ldlt"])
+        w.writerow(["Ns", "Np", *[f"{m}_ns" for m in ALL], "speedup_householder_qr",
+                    "speedup_ldlt", "speedup_mujoco", "speedup_mujoco_smooth"])
         for ns, np_ in cells:
-            row = [times[(ns, np_, m)] for m in METHODS]
-            w.writerow([ns, np_, *[f"{t:.2f}" for t in row], f"{row[1] / row[0]:.3f}",
-                        f"{row[4] / row[0]:.3f}"])
+            row = [times[(ns, np_, m)] for m in ALL]
+            back_sub = row[0]
+            speedups = [times[(ns, np_, m)] / back_sub for m in
+                        ("FullMatrixHouseholderQR", "FullMatrixLDLT", *PEERS)]
+            w.writerow([ns, np_, *[f"{t:.2f}" for t in row], *[f"{x:.3f}" for x in speedups]])
     tmp.replace(path)
 
 
@@ -61,30 +68,35 @@ def plot(times: dict, out: Path):
     import matplotlib.pyplot as plt
     import numpy as np
 
-    speedup = np.array([[times[(ns, np_, METHODS[1])] / times[(ns, np_, METHODS[0])]
-                         for np_ in range(11)] for ns in range(11)])
-    fig, ax = plt.subplots(figsize=(6.5, 5.2))
-    image = ax.imshow(speedup, origin="lower", cmap="viridis")
-    for ns in range(11):
-        for np_ in range(11):
-            ax.text(np_, ns, f"{speedup[ns, np_]:.0f}", ha="center", va="center", fontsize=6,
-                    color="white" if speedup[ns, np_] < speedup.max() * 0.6 else "black")
-    ax.set_xlabel("Np (slosh particles)")
-    ax.set_ylabel("Ns (hinged panels)")
-    ax.set_title("Full-matrix HouseholderQR time / back-substitution time")
-    fig.colorbar(image, ax=ax, label="speed-up")
-    fig.tight_layout()
-    fig.savefig(out / "fig4_speedup.png", dpi=130)
-    plt.close(fig)
+    for other, title, name in [
+            ("FullMatrixHouseholderQR", "Full-matrix HouseholderQR time / back-substitution time",
+             "fig4_speedup.png"),
+            ("MuJoCoForward", "MuJoCo mj_forward time / back-substitution time",
+             "fig4_speedup_mujoco.png")]:
+        speedup = np.array([[times[(ns, np_, other)] / times[(ns, np_, METHODS[0])]
+                             for np_ in range(11)] for ns in range(11)])
+        fig, ax = plt.subplots(figsize=(6.5, 5.2))
+        image = ax.imshow(speedup, origin="lower", cmap="viridis")
+        for ns in range(11):
+            for np_ in range(11):
+                ax.text(np_, ns, f"{speedup[ns, np_]:.0f}", ha="center", va="center", fontsize=6,
+                        color="white" if speedup[ns, np_] < speedup.max() * 0.6 else "black")
+        ax.set_xlabel("Np (slosh particles)")
+        ax.set_ylabel("Ns (hinged panels)")
+        ax.set_title(title)
+        fig.colorbar(image, ax=ax, label="speed-up")
+        fig.tight_layout()
+        fig.savefig(out / name, dpi=130)
+        plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     diagonal = [n for n in range(0, 11)] + [20, 50, 100]
-    for m in METHODS:
+    for m in ALL:
         ax.loglog([2 * n + 1 for n in diagonal], [times[(n, n, m)] for n in diagonal], "o-",
                   label=m, markersize=3)
     ax.set_xlabel("number of effectors + 1 (Ns = Np)")
     ax.set_ylabel("time per derivative evaluation [ns]")
-    ax.set_title("Scaling: back-substitution O(n), dense solvers O(n^3)")
+    ax.set_title("Scaling: back-substitution O(n), dense solvers O(n^3), MuJoCo")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
@@ -106,7 +118,8 @@ def main() -> int:
     (args.out / "context.json").write_text(json.dumps(
         {"context": results["context"], "python": platform.python_version(),
          "host_cores": os.cpu_count()}, indent=2) + "\n")
-    print(f"wrote {args.out}/fig4.csv, fig4_speedup.png, fig4_scaling.png", file=sys.stderr)
+    print(f"wrote {args.out}/fig4.csv, fig4_speedup.png, fig4_speedup_mujoco.png, "
+          "fig4_scaling.png", file=sys.stderr)
     return 0
 
 

@@ -7,7 +7,9 @@ BACKSUB_PACKAGES=(cmake g++ make libeigen3-dev nlohmann-json3-dev libgtest-dev l
   pybind11-dev python3-pybind11 python3-pandas python3-scipy
   libxsimd-dev libnetcdf-dev python3-netcdf4 python3-xarray
   python3-dask python3-distributed python3-tqdm
-  libmujoco-dev)
+  libmujoco-dev libqhull-dev)
+# libqhull-dev: Debian's mujoco CMake package (the bench/peer MuJoCo translation) lists
+# /usr/include/libqhull_r in its include path, and CMake refuses the target without it.
 # The sanitizer and fuzzing build (scripts/sanitize.sh, the "sanitize" CMake preset) needs clang;
 # the default build does not.
 if [ "${BACKSUB_SANITIZE:-0}" = 1 ]; then
