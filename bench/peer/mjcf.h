@@ -26,8 +26,9 @@ namespace backsub::mujoco_peer {
 // relative to the hub (a slide joint), so the only effect is 1e-15 kg m^2 added, isotropically,
 // to the hub's inertia about the particle: no gyroscopic term (omega x (j I) omega = 0), a change
 // of the mass matrix of norm at most n * 1e-15 for n particles, hence a relative change of the
-// accelerations of at most n * 1e-15 / (smallest eigenvalue of the mass matrix) (the agreement
-// test computes this bound for each case: it is below 1e-13 there, four orders under 1e-9).
+// accelerations of at most n * 1e-15 |omegaDot| / (smallest eigenvalue of the mass matrix) (the
+// agreement test computes this bound for each case and requires it below 1e-13 of the largest
+// acceleration; it is at most 4e-17 there, eight orders under the 1e-9 agreement).
 inline constexpr double kPointMassInertia = mjMINVAL;
 
 // The MJCF text of the model. Throws InputError ("spinning_bodies: ...", "gravity.mu: ...")

@@ -8,14 +8,19 @@
 // and every group of every case must be below 1e-9.
 //
 // Why 1e-9 is a fair bound, not a loose one: both engines solve the same equations in double
-// precision with well-conditioned mass matrices (the accelerations are O(1), the mass matrix's
-// condition number here is at most about 1e4), so rounding alone stays near 1e-16 * 1e4. The only
-// modelling difference is the slosh particle's rotational inertia in MuJoCo (kPointMassInertia,
-// 1e-15 kg m^2 per particle, see mjcf.h); its effect is bounded in every case below by
+// precision, so what separates them is rounding (measured: at most 6e-15 over these cases) plus
+// the one modelling difference, the slosh particle's rotational inertia in MuJoCo
+// (kPointMassInertia, 1e-15 kg m^2 per particle, see mjcf.h). Its effect is bounded in every case
+// by
 //   n_slosh * 1e-15 * |omegaDot_BN_B| / lambda_min(M)
 // (M is backsub's system mass matrix: the extra inertia adds n * 1e-15 I3 to its hub-rotation
 // block and nothing to the forcing, as the particle cannot turn relative to the hub), and the
-// test checks that this bound is below 1e-13 of the largest acceleration.
+// test checks that this bound is below 1e-13 of the largest acceleration (measured: 4e-17).
+//
+// The states are those of testsupport::randomState: |r_BN_N| components up to 10 m, |v_BN_N| up to
+// 1 m/s. MuJoCo works in world coordinates (com offsets as differences of world positions, spatial
+// velocities including the translation), so at orbital position and speed (7e6 m, 7.5 km/s) it
+// loses digits that backsub, formulated relative to B, does not: docs/mujoco-peer.md.
 
 #include <gtest/gtest.h>
 
@@ -115,6 +120,7 @@ double pointMassInertiaBound(const Model& model, const Eigen::VectorXd& x,
 
 TEST(MuJoCoAgreement, RandomSpacecraft) {
   GroupDifferences worst;
+  double worstBound = 0;
   int panels = 0, slosh = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
@@ -126,7 +132,9 @@ TEST(MuJoCoAgreement, RandomSpacecraft) {
     MuJoCoSystem mujoco(c.model);
     const GroupDifferences g = compare(mujoco.forward(c.x), expected);
     EXPECT_LT(g.worst(), kTolerance) << describe(g);
-    EXPECT_LT(pointMassInertiaBound(c.model, c.x, expected), 1e-13);
+    const double bound = pointMassInertiaBound(c.model, c.x, expected);
+    EXPECT_LT(bound, 1e-13);
+    worstBound = std::max(worstBound, bound);
     // The reduced pipeline of the benchmark's MuJoCoSmoothDynamics rows gives the same numbers.
     MuJoCoSystem smooth(c.model);
     EXPECT_EQ(smooth.forwardSmooth(c.x), mujoco.forward(c.x));
@@ -138,7 +146,8 @@ TEST(MuJoCoAgreement, RandomSpacecraft) {
   EXPECT_GT(slosh, 40);
   std::cout << "worst relative difference over 40 spacecraft (" << panels << " panels, " << slosh
             << " particles): hub linear " << worst.linear << ", hub angular " << worst.angular
-            << ", coordinates " << worst.coordinates << "\n";
+            << ", coordinates " << worst.coordinates
+            << "; largest bound of the particles' inertia effect " << worstBound << "\n";
 }
 
 // A hub alone (the free joint's conventions: position, quaternion, local angular velocity, the
@@ -218,6 +227,7 @@ TEST(MuJoCoAgreement, ReversedHingeAxisDisagrees) {
   MuJoCoSystem reversed(model, text);
   const GroupDifferences g = compare(reversed.forward(x), expected);
   EXPECT_GT(g.worst(), 1e-3) << describe(g);
+  std::cout << "reversed hinge axis: " << describe(g) << "\n";
 }
 
 // What the translation refuses, by name; and the particle inertia is MuJoCo's smallest.
