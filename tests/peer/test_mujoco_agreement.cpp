@@ -4,8 +4,9 @@
 // Agreement is measured per group of the acceleration vector [rDDot_BN_N; omegaDot_BN_B; qDDot]:
 // hub linear (3 entries), hub angular (3), coordinates (every theta_ddot and rho_ddot):
 //   relative difference of a group = max |MuJoCo - backsub| over the group
-//                                    / max |backsub| over the same group,
-// and every group of every case must be below 1e-9.
+//                                    / max |backsub| over the same group
+// (over the whole vector when backsub's group is exactly zero, as for a hub at rest), and every
+// group of every case must be below 1e-9.
 //
 // Why 1e-9 is a fair bound, not a loose one: both engines solve the same equations in double
 // precision, so what separates them is rounding (measured: at most 6e-15 over these cases) plus
@@ -36,6 +37,7 @@
 #include <backsub/backsub.h>
 #include <backsub/errors.h>
 #include <backsub/full_matrix.h>
+#include <backsub/scenario.h>
 
 #include "mjcf.h"
 #include "random_system.h"
@@ -59,13 +61,15 @@ struct GroupDifferences {
   double worst() const { return std::max({linear, angular, coordinates}); }
 };
 
-// max |a - b| / max |b| over [start, start + n); 0 for an empty group.
+// max |a - b| / max |b| over [start, start + n) (max |b| over all of b if that is 0); 0 for an
+// empty group.
 double groupRelative(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Eigen::Index start,
                      Eigen::Index n) {
   if (n == 0) return 0.0;
-  const double scale = b.segment(start, n).cwiseAbs().maxCoeff();
+  double scale = b.segment(start, n).cwiseAbs().maxCoeff();
+  if (scale == 0.0) scale = b.cwiseAbs().maxCoeff();
   const double diff = (a.segment(start, n) - b.segment(start, n)).cwiseAbs().maxCoeff();
-  return diff / scale;
+  return diff == 0.0 ? 0.0 : diff / scale;
 }
 
 GroupDifferences compare(const Eigen::VectorXd& mujoco, const Eigen::VectorXd& backsub) {
@@ -167,6 +171,23 @@ TEST(MuJoCoAgreement, EachPartAlone) {
       EXPECT_LT(g.worst(), kTolerance) << panels << " panel(s), " << particles
                                        << " particle(s), seed " << seed << ": " << describe(g);
     }
+  }
+}
+
+// The example scenarios that have only a hub, panels and particles, at their initial states.
+TEST(MuJoCoAgreement, ScenarioFiles) {
+  for (const char* name : {"default", "panel_and_slosh", "damped", "one_panel", "one_slosh",
+                           "hub_only"}) {
+    const backsub::Scenario scenario =
+        backsub::loadScenario(std::string(BACKSUB_SOURCE_DIR) + "/scenarios/" + name + ".json");
+    const Model model = backsub::buildModel(scenario);
+    const Eigen::VectorXd x = backsub::initialState(scenario, model);
+    Evaluator evaluator(model);
+    const Eigen::VectorXd expected = evaluator.accelerations(x);
+    ASSERT_GT(expected.cwiseAbs().maxCoeff(), 0.0) << name;
+    MuJoCoSystem mujoco(model);
+    const GroupDifferences g = compare(mujoco.forward(x), expected);
+    EXPECT_LT(g.worst(), kTolerance) << name << ": " << describe(g);
   }
 }
 
