@@ -39,8 +39,8 @@ std::string quat(const Eigen::Matrix3d& dcm_parentChild) {
 // principal moments (diaginertia) and the orientation of its principal axes in the body frame
 // (quat), from Eigen's symmetric eigensolver in double precision, I = V diag(l) V^T with V a proper
 // rotation. Not fullinertia: MuJoCo 2.2.2's compiler diagonalizes a fullinertia itself, and the
-// inertia it then uses differs from the one given by up to 2e-7 relative (measured on the
-// agreement test's random inertias; docs/mujoco-peer.md), which alone breaks a 1e-9 agreement.
+// inertia it then uses differs from the one given by up to 1.8e-7 relative (measured on random
+// hub inertias of the agreement test; docs/mujoco-peer.md), which alone breaks a 1e-9 agreement.
 // The reconstruction from diaginertia and quat is exact to rounding (about 1e-16).
 std::string principalInertia(const Eigen::Matrix3d& I) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
