@@ -9,6 +9,11 @@ add_executable(backsub_bench backsub_bench.cpp batch_bench.cpp mujoco_bench.cpp)
 target_include_directories(backsub_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(backsub_bench PRIVATE backsub::backsub backsub_mujoco_peer benchmark::benchmark)
 backsub_strict_warnings(backsub_bench)
+# Instructions per evaluation under valgrind (count_instructions.sh).
+add_executable(count_derivatives count_derivatives.cpp)
+target_link_libraries(count_derivatives PRIVATE backsub::backsub backsub_mujoco_peer)
+backsub_strict_warnings(count_derivatives)
+
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bench_config)
 target_compile_definitions(backsub_bench PRIVATE
   BACKSUB_BUILD_INFO="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}, ${CMAKE_BUILD_TYPE}: ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bench_config}}")

@@ -39,7 +39,7 @@ void derivativeEvaluation(benchmark::State& state, Method method) {
   state.counters["dof"] = static_cast<double>(sc.layout().numAccelerations());
 }
 
-// Back-substitution on one SIMD path (the default above is the widest this CPU runs).
+// Back-substitution on one SIMD path (BackSubstitution above: the widest this CPU runs).
 void derivativeOnTarget(benchmark::State& state, backsub::SimdTarget target) {
   if (!backsub::cpuSupports(target)) {
     state.SkipWithError("this CPU does not run this target");
@@ -126,10 +126,7 @@ const bool registered = [] {
        {backsub::SimdTarget::kScalar, backsub::SimdTarget::kSse2, backsub::SimdTarget::kAvx2}) {
     auto* b = benchmark::RegisterBenchmark(
         (std::string("BackSubstitution_") + backsub::simdTargetName(t)).c_str(), derivativeOnTarget, t);
-    for (const auto& [ns, np] : std::vector<std::pair<int, int>>{
-             {0, 0}, {1, 0}, {0, 1}, {10, 0}, {0, 10}, {10, 10}, {11, 11}, {20, 20}, {50, 50}, {100, 100}}) {
-      b->Args({ns, np});
-    }
+    for (const auto& [ns, np] : grid()) b->Args({ns, np});
   }
   benchmark::RegisterBenchmark("RK4Step", rk4Step)->Args({10, 10});
   for (const auto& [name, f] : {std::pair{"LoadScenario", loadScenarioText},

@@ -22,7 +22,9 @@ METHODS = ["BackSubstitution", "FullMatrixHouseholderQR", "FullMatrixColPivQR", 
 # The peer engine on the same spacecraft (docs/mujoco-peer.md): mj_forward, and only the stages
 # the accelerations need.
 PEERS = ["MuJoCoForward", "MuJoCoSmoothDynamics"]
-ALL = METHODS + PEERS
+# Back-substitution forced onto one SIMD path (BackSubstitution is the widest the CPU runs).
+PATHS = ["BackSubstitution_scalar", "BackSubstitution_sse2", "BackSubstitution_avx2"]
+ALL = METHODS + PEERS + PATHS
 
 
 def run_benchmarks(bench: str, min_time: float) -> dict:
@@ -104,6 +106,33 @@ def plot(times: dict, out: Path):
     plt.close(fig)
 
 
+def slope(points: list) -> float:
+    """Least-squares slope of (n, t) pairs: the marginal cost of one more effector."""
+    n = len(points)
+    mx = sum(x for x, _ in points) / n
+    my = sum(y for _, y in points) / n
+    return sum((x - mx) * (y - my) for x, y in points) / sum((x - mx) ** 2 for x, _ in points)
+
+
+def summary(times: dict) -> dict:
+    """The issue's target quantities, for each back-substitution path."""
+    out = {}
+    for path in [METHODS[0], *PATHS]:
+        if (10, 10, path) not in times:
+            continue
+        t = lambda ns, np_: times[(ns, np_, path)]
+        out[path] = {
+            "ns_10_10": t(10, 10),
+            "householder_qr_over": times[(10, 10, "FullMatrixHouseholderQR")] / t(10, 10),
+            "ldlt_over": times[(10, 10, "FullMatrixLDLT")] / t(10, 10),
+            "mj_forward_over": times[(10, 10, "MuJoCoForward")] / t(10, 10),
+            "ns_per_panel": slope([(k, t(k, 0)) for k in range(11)]),
+            "ns_per_slosh": slope([(k, t(0, k)) for k in range(11)]),
+            "ratio_50_50_over_10_10": t(50, 50) / t(10, 10),
+        }
+    return out
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--bench", required=True)
@@ -117,7 +146,9 @@ def main() -> int:
     plot(times, args.out)
     (args.out / "context.json").write_text(json.dumps(
         {"context": results["context"], "python": platform.python_version(),
-         "host_cores": os.cpu_count()}, indent=2) + "\n")
+         "host_cores": os.cpu_count(), "load_average": os.getloadavg(),
+         "summary": summary(times)}, indent=2) + "\n")
+    print(json.dumps(summary(times), indent=2))
     print(f"wrote {args.out}/fig4.csv, fig4_speedup.png, fig4_speedup_mujoco.png, "
           "fig4_scaling.png", file=sys.stderr)
     return 0

@@ -31,8 +31,11 @@ void mirrorSummedEntries(detail::HubSums<double>* s) {
 }  // namespace
 
 void accelerations(const Model& model, Workspace& ws, const Eigen::VectorXd& x, SimdTarget target) {
-  if (target == SimdTarget::kScalar) return accelerations(model, ws, x);
   if (!cpuSupports(target)) selectSimdTarget(target, "accelerations");  // throws the message
+  // Without effectors there is nothing for the lanes to do.
+  if (target == SimdTarget::kScalar || model.layout().numCoordinates() == 0) {
+    return accelerations(model, ws, x);
+  }
   detail::checkWorkspace(model, ws, x);
 
   // The hub's own terms and the loads, then every effector's from the kernel.

@@ -142,6 +142,29 @@ TEST(NoAllocation, MillionBackSubstitutionDerivativeCalls) {
   EXPECT_TRUE(std::isfinite(checksum));
 }
 
+// The same on every SIMD effector-lane path this CPU runs (Evaluator's default is one of them).
+TEST(NoAllocation, EffectorLaneDerivativeCalls) {
+  Model sc = plausibleSpacecraft(countsOfEach(10), 3);
+  sc.setGravity(3.986004415e14);
+  Eigen::VectorXd x = plausibleState(sc, 4);
+  x.segment<3>(StateLayout::kPosition) = Vec3(7000e3, 0, 0);
+  Eigen::VectorXd xDot(x.size());
+  for (const SimdTarget target : {SimdTarget::kSse2, SimdTarget::kAvx2}) {
+    if (!cpuSupports(target)) continue;
+    double checksum = 0;
+    Workspace ws(sc);
+    const Counts before = now();
+    for (int i = 0; i < 100000; ++i) {
+      x(StateLayout::kRate) = 1e-3 * (i % 7);
+      derivatives(sc, ws, x, &xDot, target);
+      checksum += xDot(xDot.size() - 1);
+    }
+    EXPECT_EQ(now().newCalls - before.newCalls, 0) << simdTargetName(target);
+    EXPECT_EQ(now().mallocCalls - before.mallocCalls, 0) << simdTargetName(target);
+    EXPECT_TRUE(std::isfinite(checksum));
+  }
+}
+
 TEST(NoAllocation, RK4StepsWithAWarmWorkspace) {
   const Model sc = plausibleSpacecraft(countsOfEach(10), 5);
   Eigen::VectorXd x = plausibleState(sc, 6);

@@ -147,9 +147,14 @@ void effectorLaneAccelerations(const LaneInput& in, const double* hubAcc, double
         B v = B::load_unaligned(terms + c * W) * h[0];
         for (int j = 1; j < 6; ++j) v += B::load_unaligned(terms + (c + N * j) * W) * h[static_cast<std::size_t>(j)];
         v += B::load_unaligned(terms + (6 * N + c) * W);
-        std::array<double, W> out;
-        v.store_unaligned(out.data());
-        for (std::size_t l = 0; l < live; ++l) acc[blk.acceleration + N * static_cast<std::ptrdiff_t>(first + l) + c] = out[l];
+        double* to = acc + blk.acceleration + N * static_cast<std::ptrdiff_t>(first) + c;
+        if (N == 1 && live == W) {  // consecutive effectors' accelerations are adjacent
+          v.store_unaligned(to);
+        } else {
+          std::array<double, W> out;
+          v.store_unaligned(out.data());
+          for (std::size_t l = 0; l < live; ++l) to[N * static_cast<std::ptrdiff_t>(l)] = out[l];
+        }
       }
     }
   });
