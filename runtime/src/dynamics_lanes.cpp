@@ -22,6 +22,20 @@ LaneKernels kernelsFor(SimdTarget target) {
   return {&detail::effectorLaneSumsSse2, &detail::effectorLaneAccelerationsSse2};
 }
 
+// Scalars per effector in each type's lane groups, computed once (the derivative path asks per call).
+struct LaneShape {
+  std::size_t entries = 0, paramEntries = 0;
+};
+const std::array<LaneShape, StateLayout::kNumBlocks> kLaneShapes = [] {
+  std::array<LaneShape, StateLayout::kNumBlocks> shapes;
+  forEachEffectorType([&](auto tag) {
+    using Tag = decltype(tag);
+    shapes[detail::blockOf<Tag::template Type>()] = {detail::laneScalars<Tag::template Type>(),
+                                                     detail::laneParamScalars<Tag::template Type>()};
+  });
+  return shapes;
+}();
+
 // The kernels sum A's and D's upper triangles and B (kernel.h): the other entries follow.
 void mirrorSummedEntries(detail::HubSums<double>* s) {
   s->A.triangularView<Eigen::StrictlyLower>() = s->A.transpose();
@@ -59,8 +73,8 @@ void accelerations(const Model& model, Workspace& ws, const Eigen::VectorXd& x, 
     const auto& store = model.store<Tag::template Type>();
     detail::LaneBlock& blk = blocks[b];
     blk.lanes = store.lanes.data();
-    blk.entries = detail::laneScalars<Tag::template Type>();
-    blk.paramEntries = detail::laneParamScalars<Tag::template Type>();
+    blk.entries = kLaneShapes[b].entries;
+    blk.paramEntries = kLaneShapes[b].paramEntries;
     blk.count = store.params.size();
     blk.state = model.layout().coordinates(b, 0);
     blk.acceleration = model.layout().accelerationIndex(b, 0);

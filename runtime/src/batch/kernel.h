@@ -64,7 +64,7 @@ inline std::size_t laneTermsSize(std::size_t count, int numCoords) {
 inline constexpr int kHubSumEntries = 27;
 // (Unrolled: on the lanes this runs once per register of effectors.)
 template <class Terms, class F>
-inline void forEachSummedEntry(Terms& t, F&& f) {
+[[gnu::always_inline]] inline void forEachSummedEntry(Terms& t, F&& f) {
   int k = 0;
 #pragma GCC unroll 3
   for (int j = 0; j < 3; ++j) {
