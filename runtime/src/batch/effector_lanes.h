@@ -5,8 +5,8 @@
 // Schur complement and the kinematics stay in the generic code (dynamics_lanes.cpp).
 //
 // A last group with fewer effectors than lanes is evaluated full width on the structure-of-arrays
-// padding (copies of valid effectors) and its extra lanes are dropped: one masked SIMD call
-// costs a fraction of one scalar call per remaining effector.
+// padding (copies of valid effectors) and its extra lanes are dropped, instead of a scalar tail:
+// one 4-lane panel call costs about what one scalar panel does (docs/simd-dispatch.md).
 
 #include <algorithm>
 #include <array>
