@@ -18,6 +18,27 @@
 
 namespace Eigen {
 
+namespace internal {
+// Fixed-size storage of batches at the batch's own alignment. With the kernels' pinned static
+// alignment of 16 bytes (docs/simd-dispatch.md, rule 3) Eigen asks for alignas(16) on arrays of
+// 32-byte-aligned batches: GCC ignores an alignment weaker than the type's, clang (the sanitizer
+// build) refuses it. Without the alignas the layout is the one GCC already gives.
+template <class A, int Size, int Options>
+struct plain_array<xsimd::batch<double, A>, Size, Options, 16> {
+  xsimd::batch<double, A> array[Size];
+  plain_array() { check_static_allocation_size<xsimd::batch<double, A>, Size>(); }
+  plain_array(constructor_without_unaligned_array_assert) {
+    check_static_allocation_size<xsimd::batch<double, A>, Size>();
+  }
+};
+template <class A, int Options>
+struct plain_array<xsimd::batch<double, A>, 0, Options, 16> {
+  xsimd::batch<double, A> array[1];
+  plain_array() {}
+  plain_array(constructor_without_unaligned_array_assert) {}
+};
+}  // namespace internal
+
 template <class A>
 struct NumTraits<xsimd::batch<double, A>> : NumTraits<double> {
   using Real = xsimd::batch<double, A>;
