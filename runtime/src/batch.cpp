@@ -28,16 +28,9 @@ namespace {
 // column of rows[next], rows[next + 1], ...
 template <class Effector>
 void appendColumn(const typename Effector::Params& p, BatchModel::Rows* rows, std::size_t* next) {
-  Effector::visitParams(p, [&](const char*, gen::ParamRule, const auto& v) {
-    const auto push = [&](double value) {
-      if (*next == rows->size()) rows->emplace_back();
-      (*rows)[(*next)++].push_back(value);
-    };
-    if constexpr (std::is_arithmetic_v<std::decay_t<decltype(v)>>) {
-      push(v);
-    } else {
-      for (Eigen::Index i = 0; i < v.size(); ++i) push(v.data()[i]);
-    }
+  detail::visitParamScalars<Effector>(p, [&](double value) {
+    if (*next == rows->size()) rows->emplace_back();
+    (*rows)[(*next)++].push_back(value);
   });
 }
 

@@ -31,6 +31,13 @@ struct Lanes {
   static bool notPositive(const Scalar& r) { return !(r > Scalar(0)); }  // NaN included
 };
 
+// Doubles of a workspace's lane scratch for `count` effectors of `numCoords` coordinates: ab and c
+// (7 numCoords values) per lane, in whole lane groups.
+inline std::size_t laneTermsSize(std::size_t count, int numCoords) {
+  const std::size_t groups = (count + kLaneGroup - 1) / kLaneGroup;
+  return groups * kLaneGroup * 7 * static_cast<std::size_t>(numCoords);
+}
+
 template <typename Scalar, typename List>
 struct TermsTuple;
 template <typename Scalar, template <typename> class... Ts>

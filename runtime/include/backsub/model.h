@@ -36,7 +36,6 @@ struct EffectorTypeLoop<gen::EffectorTypeList<Ts...>> {
   }
 };
 
-// The parameters and constants of every body of one generated type (the hub's store has one).
 // Effectors per structure-of-arrays group: the doubles of the widest SIMD target (AVX2).
 inline constexpr std::size_t kLaneGroup = 4;
 inline constexpr std::size_t kLaneAlignment = 64;  // a cache line; a multiple of every register
@@ -56,6 +55,7 @@ struct LaneAllocator {
   friend bool operator!=(const LaneAllocator&, const LaneAllocator&) { return false; }
 };
 
+// The parameters and constants of every body of one generated type (the hub's store has one).
 template <typename Scalar, template <typename> class T>
 struct TypeStore {
   using Type = T<Scalar>;
@@ -70,18 +70,26 @@ struct TypeStore {
   std::vector<Scalar, LaneAllocator<Scalar>> lanes;
 };
 
-// Calls f(scalar) for every scalar a type's generated functions read, in the order of
-// TypeStore::lanes: the parameters (visitParams order, matrices column-major), then the hoisted
-// constants.
-template <template <typename> class T, typename S, typename P, typename K, class F>
-void visitLaneScalars(P& params, K& constants, F&& f) {
-  T<S>::visitParams(params, [&](const char*, gen::ParamRule, auto& v) {
+// Calls f(scalar) for every scalar of a generated type's parameters (const or not), in
+// visitParams order, matrices column-major: the flat order of castParams, the batch's rows and
+// the lanes. Type is e.g. gen::HingedRigidBody<double>.
+template <class Type, typename P, class F>
+void visitParamScalars(P& params, F&& f) {
+  using S = typename Type::Coords::Scalar;
+  Type::visitParams(params, [&](const char*, gen::ParamRule, auto& v) {
     if constexpr (std::is_same_v<std::decay_t<decltype(v)>, S>) {
       f(v);
     } else {
       for (Eigen::Index i = 0; i < v.size(); ++i) f(v.data()[i]);
     }
   });
+}
+
+// Calls f(scalar) for every scalar a type's generated functions read, in the order of
+// TypeStore::lanes: the parameters (visitParamScalars), then the hoisted constants.
+template <template <typename> class T, typename S, typename P, typename K, class F>
+void visitLaneScalars(P& params, K& constants, F&& f) {
+  visitParamScalars<T<S>>(params, f);
   for (Eigen::Index i = 0; i < constants.c.size(); ++i) f(constants.c.data()[i]);
 }
 
@@ -114,22 +122,10 @@ struct StoreTuple<Scalar, gen::EffectorTypeList<Ts...>> {
 template <template <typename> class T, typename To>
 typename T<To>::Params castParams(const typename T<double>::Params& from) {
   std::vector<double> flat;
-  T<double>::visitParams(from, [&](const char*, gen::ParamRule, const auto& v) {
-    if constexpr (std::is_arithmetic_v<std::decay_t<decltype(v)>>) {
-      flat.push_back(v);
-    } else {
-      for (Eigen::Index i = 0; i < v.size(); ++i) flat.push_back(v.data()[i]);
-    }
-  });
+  visitParamScalars<T<double>>(from, [&](const double& v) { flat.push_back(v); });
   typename T<To>::Params to;
   std::size_t next = 0;
-  T<To>::visitParams(to, [&](const char*, gen::ParamRule, auto& v) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, To>) {
-      v = To(flat[next++]);
-    } else {
-      for (Eigen::Index i = 0; i < v.size(); ++i) v.data()[i] = To(flat[next++]);
-    }
-  });
+  visitParamScalars<T<To>>(to, [&](To& v) { v = To(flat[next++]); });
   return to;
 }
 }  // namespace detail

@@ -47,17 +47,12 @@ struct LaneBlock {
   std::size_t count = 0;          // effectors of this type
   std::ptrdiff_t state = 0;         // state index of the first effector's coordinates
   std::ptrdiff_t acceleration = 0;  // acceleration index of the first effector's first coordinate
-  double* terms = nullptr;  // scratch for ab and c, laneTermsSize(count, numCoords) doubles
+  double* terms = nullptr;  // scratch for ab and c: detail::laneTermsSize(count, numCoords) doubles
 };
 struct LaneInput {
   const double* x = nullptr;  // the state vector
   const LaneBlock* blocks = nullptr;  // by StateLayout block (the hub's, index 0, is not read)
 };
-// Doubles of LaneBlock::terms for `count` effectors of `numCoords` coordinates.
-inline std::size_t laneTermsSize(std::size_t count, int numCoords) {
-  const std::size_t groups = (count + kLaneGroup - 1) / kLaneGroup;
-  return groups * kLaneGroup * 7 * static_cast<std::size_t>(numCoords);
-}
 // The hub-block entries the kernels sum, in the order of their sums: A and D are symmetric and
 // C = B^T (common.h), so only A's and D's upper triangles, B, vecTrans and vecRot; the generic
 // code mirrors the rest once. `t` is a BackSubTerms or a HubSums; f(entry, index).
@@ -95,5 +90,23 @@ void effectorLaneAccelerationsAvx2(const LaneInput& in, const double* hubAcc, do
 // The kernels' sine and cosine (xsimd's), for their accuracy test: n angles, n a multiple of 4.
 void laneSinCosSse2(const double* angle, std::size_t n, double* sin, double* cos);
 void laneSinCosAvx2(const double* angle, std::size_t n, double* sin, double* cos);
+
+// Defines the entry points above for one target, in its kernel_<arch>.cpp (after including
+// kernel_impl.h and effector_lanes.h): Suffix is Sse2 or Avx2, ARCH the xsimd architecture.
+#define BACKSUB_KERNEL_ENTRY_POINTS(ARCH, Suffix)                                                 \
+  namespace backsub::detail {                                                                    \
+  void runBatchGroups##Suffix(const BatchJob& job, unsigned worker) {                            \
+    runGroups<xsimd::batch<double, ARCH>>(job, worker);                                          \
+  }                                                                                              \
+  void effectorLaneSums##Suffix(const LaneInput& in, double* sums) {                             \
+    effectorLaneSums<xsimd::batch<double, ARCH>>(in, sums);                                      \
+  }                                                                                              \
+  void effectorLaneAccelerations##Suffix(const LaneInput& in, const double* hubAcc, double* acc) { \
+    effectorLaneAccelerations<xsimd::batch<double, ARCH>>(in, hubAcc, acc);                      \
+  }                                                                                              \
+  void laneSinCos##Suffix(const double* angle, std::size_t n, double* sin, double* cos) {        \
+    laneSinCos<xsimd::batch<double, ARCH>>(angle, n, sin, cos);                                  \
+  }                                                                                              \
+  }
 
 }  // namespace backsub::detail

@@ -6,15 +6,4 @@
 #include "kernel_impl.h"
 
 BACKSUB_BATCH_ALLOCATION(xsimd::avx2)
-
-namespace backsub::detail {
-using BatchAvx2 = xsimd::batch<double, xsimd::avx2>;
-void runBatchGroupsAvx2(const BatchJob& job, unsigned worker) { runGroups<BatchAvx2>(job, worker); }
-void effectorLaneSumsAvx2(const LaneInput& in, double* sums) { effectorLaneSums<BatchAvx2>(in, sums); }
-void effectorLaneAccelerationsAvx2(const LaneInput& in, const double* hubAcc, double* acc) {
-  effectorLaneAccelerations<BatchAvx2>(in, hubAcc, acc);
-}
-void laneSinCosAvx2(const double* angle, std::size_t n, double* sin, double* cos) {
-  laneSinCos<BatchAvx2>(angle, n, sin, cos);
-}
-}  // namespace backsub::detail
+BACKSUB_KERNEL_ENTRY_POINTS(xsimd::avx2, Avx2)

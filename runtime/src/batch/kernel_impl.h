@@ -33,21 +33,9 @@ typename T<B>::Params laneParams(const BatchModel::Rows& rows, std::size_t effec
                                  std::size_t first) {
   typename T<B>::Params p;
   std::size_t perEffector = 0;
-  T<B>::visitParams(p, [&](const char*, gen::ParamRule, auto& v) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, B>) {
-      ++perEffector;
-    } else {
-      perEffector += static_cast<std::size_t>(v.size());
-    }
-  });
+  visitParamScalars<T<B>>(p, [&](B&) { ++perEffector; });
   std::size_t next = effector * perEffector;
-  T<B>::visitParams(p, [&](const char*, gen::ParamRule, auto& v) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, B>) {
-      v = lanesOf<B>(rows[next++], first);
-    } else {
-      for (Eigen::Index i = 0; i < v.size(); ++i) v.data()[i] = lanesOf<B>(rows[next++], first);
-    }
-  });
+  visitParamScalars<T<B>>(p, [&](B& v) { v = lanesOf<B>(rows[next++], first); });
   return p;
 }
 

@@ -17,8 +17,7 @@ WorkspaceTpl<Scalar>::WorkspaceTpl(const ModelTpl<Scalar>& model)
     std::get<Store::kBlock>(backSub).resize(s.params.size());
     if constexpr (std::is_same_v<Scalar, double>) {
       laneTermsOffset[Store::kBlock] = lanes;
-      const std::size_t groups = (s.params.size() + detail::kLaneGroup - 1) / detail::kLaneGroup;
-      lanes += groups * detail::kLaneGroup * 7 * static_cast<std::size_t>(Store::kN);
+      lanes += detail::laneTermsSize(s.params.size(), Store::kN);
     }
   });
   laneTerms.resize(lanes);
