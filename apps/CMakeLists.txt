@@ -35,3 +35,4 @@ set_target_properties(backsub_cli PROPERTIES
   OUTPUT_NAME backsub
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/apps")
 backsub_strict_warnings(backsub_cli)
+backsub_shared_sanitizer_runtime(backsub_cli)  # started by the Python tests

@@ -21,6 +21,7 @@ set_target_properties(backsub_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY "${BACKSUB_PYTHON_PACKAGE_DIR}")
 backsub_strict_warnings(backsub_python)
+backsub_shared_sanitizer_runtime(backsub_python)
 
 # The pure-Python sources and the PEP 561 marker (the package has types: the stub below), copied
 # (re-copied when they change) next to the extension.
@@ -37,7 +38,7 @@ endforeach()
 set(BACKSUB_PYTHON_STUB "${BACKSUB_PYTHON_PACKAGE_DIR}/__init__.pyi")
 add_custom_command(OUTPUT "${BACKSUB_PYTHON_STUB}"
   COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
-          ${BACKSUB_PYTHON} -m backsub._stubgen --out "${BACKSUB_PYTHON_STUB}"
+          ${BACKSUB_SANITIZER_PYTHON_ENV} ${BACKSUB_PYTHON} -m backsub._stubgen --out "${BACKSUB_PYTHON_STUB}"
   DEPENDS backsub_python ${BACKSUB_PYTHON_COPIES}
   COMMENT "Generating backsub/__init__.pyi from the registry"
   VERBATIM)

@@ -51,11 +51,11 @@ endif()
 
 # Campaign files (read by the Python package): a bounded mutation fuzzer over corpus-campaign/,
 # seeded, so every build replays the same inputs; any exception but InputError is a finding.
-# Not in the sanitizer build: its Python module would need the sanitizer runtime preloaded.
-if(TARGET backsub_python AND BACKSUB_PYTHON AND NOT BACKSUB_SANITIZE)
+# In the sanitizer build the interpreter preloads the sanitizer runtime (BacksubSanitize.cmake).
+if(TARGET backsub_python AND BACKSUB_PYTHON)
   add_test(NAME fuzz.campaign_files
     COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
-            BACKSUB_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios
+            BACKSUB_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios ${BACKSUB_SANITIZER_PYTHON_ENV}
             ${BACKSUB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_campaign.py
             ${CMAKE_CURRENT_SOURCE_DIR}/corpus-campaign 400)
   set_tests_properties(fuzz.campaign_files PROPERTIES TIMEOUT 300)

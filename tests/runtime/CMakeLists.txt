@@ -59,7 +59,13 @@ target_link_libraries(backsub_scenario_tests PRIVATE backsub::backsub nlohmann_j
 target_compile_definitions(backsub_scenario_tests PRIVATE
   BACKSUB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 backsub_strict_warnings(backsub_scenario_tests)
-gtest_discover_tests(backsub_scenario_tests TEST_PREFIX "scenario." PROPERTIES TIMEOUT 60)
+# A hang guard: the free runs of every scenario take seconds, close to a minute sanitized.
+if(BACKSUB_SANITIZE)
+  set(_scenario_timeout 300)
+else()
+  set(_scenario_timeout 60)
+endif()
+gtest_discover_tests(backsub_scenario_tests TEST_PREFIX "scenario." PROPERTIES TIMEOUT ${_scenario_timeout})
 
 
 # The equivalence suite on every SIMD path of the derivative path, forced through BACKSUB_SIMD
