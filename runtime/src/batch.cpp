@@ -65,8 +65,12 @@ class ArraySink : public detail::BatchSink {
       : model_(model), shape_(shape), out_(out), times_(batchOutputTimes(settings)), saturated_(saturated),
         scratch_(workers, Eigen::VectorXd(static_cast<Eigen::Index>(shape.states))) {
     metrics_.reserve(model.size());
-    for (std::size_t i = 0; i < model.size(); ++i) metrics_.emplace_back(settings.metrics, model.control(i), settings.duration);
+    for (std::size_t i = 0; i < model.size(); ++i) {
+      metrics_.emplace_back(settings.metrics, model.control(i), settings.duration, &model.instance(i));
+    }
   }
+  // Some metric needs the loads' powers at the RK4 stages (the same requests for every instance).
+  bool stages() const { return !metrics_.empty() && metrics_.front().needsStages(); }
 
   void output(unsigned worker, std::size_t instance, std::size_t k, const double* x, const double* u,
               std::size_t stride, bool alive) override {
@@ -103,11 +107,15 @@ class ArraySink : public detail::BatchSink {
         std::fill(m, m + shape_.metrics, std::numeric_limits<double>::quiet_NaN());
       }
     }
+    metrics_[instance].release();
   }
 
   void start(std::size_t instance, const double* x, std::size_t stride) override { metrics_[instance].start(x, stride); }
   void step(std::size_t instance, double t, double h, const double* x, const double* u, std::size_t stride) override {
     metrics_[instance].step(t, h, x, u, stride);
+  }
+  void stage(std::size_t instance, int index, const double* x, const double* u, std::size_t stride) override {
+    metrics_[instance].stage(index, x, u, stride);
   }
 
  private:
@@ -335,6 +343,7 @@ BatchStats batchRollout(const BatchModel& model, const BatchSettings& settings, 
   job.sink = &sink;
   job.control = controllers.any() ? &controllers : nullptr;
   job.stepwise = !settings.metrics.empty();
+  job.stages = sink.stages();
   job.nextGroup = &nextGroup;
   job.stopped = &stopped;
   const auto run = stats.simd == SimdTarget::kAvx2 ? &detail::runBatchGroupsAvx2 : &detail::runBatchGroupsSse2;

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 
+#include <backsub/diagnostics.h>
 #include <backsub/errors.h>
 #include <backsub/input_layout.h>
 #include <backsub/number_format.h>
@@ -26,6 +28,7 @@ constexpr std::array<KindInfo, kNumMetricKinds> kKinds{{
     {MetricKind::kRmsInput, "rms_input", "input", nullptr},
     {MetricKind::kSaturatedTime, "saturated_time", "input", "s"},
     {MetricKind::kPeakDeflection, "peak_deflection", "coordinate", nullptr},
+    {MetricKind::kEnergyBalanceResidual, "energy_balance_residual", nullptr, "J"},
 }};
 
 const KindInfo& info(MetricKind kind) {
@@ -71,12 +74,41 @@ void checkMetricRequest(const MetricRequest& r, const StateLayout& layout, Eigen
   }
 }
 
+// The energy balance's scratch: the works' powers (InputWork) and the state and inputs as vectors.
+struct MetricAccumulator::Energy {
+  InputWork work;
+  Eigen::VectorXd x, u;
+  explicit Energy(const Model& m) : work(m), x(m.layout().size()), u(m.inputs().size()) {}
+};
+
 MetricAccumulator::MetricAccumulator(const std::vector<MetricRequest>& requests, const ControlSettings& control,
-                                     double duration)
-    : requests_(&requests), control_(&control), duration_(duration), values_(2 * requests.size(), 0.0) {
-  for (const MetricRequest& r : requests) pointing_ = pointing_ || needsPointing(r.kind);
+                                     double duration, const Model* model)
+    : requests_(&requests), control_(&control), duration_(duration), values_(2 * requests.size(), 0.0), model_(model) {
+  for (const MetricRequest& r : requests) {
+    pointing_ = pointing_ || needsPointing(r.kind);
+    energy_ = energy_ || r.kind == MetricKind::kEnergyBalanceResidual;
+  }
+  if (energy_ && !model_) throw std::invalid_argument("MetricAccumulator: energy_balance_residual needs the model");
   turning_ = control.type == ControlSettings::Kind::kMrpPd && control.omega_RN_N.squaredNorm() > 0;
   fixedReference_ = referenceAttitude(control, 0.0);
+}
+
+MetricAccumulator::MetricAccumulator(MetricAccumulator&&) noexcept = default;
+MetricAccumulator::~MetricAccumulator() = default;
+
+void MetricAccumulator::release() { scratch_.reset(); }
+
+namespace {
+void gather(const double* from, std::size_t stride, Eigen::VectorXd* to) {
+  for (Eigen::Index i = 0; i < to->size(); ++i) (*to)(i) = from[static_cast<std::size_t>(i) * stride];
+}
+}  // namespace
+
+void MetricAccumulator::stage(int index, const double* x, const double* u, std::size_t stride) {
+  Energy& e = *scratch_;
+  gather(x, stride, &e.x);
+  gather(u, stride, &e.u);
+  e.work.powers(e.x, e.u, &inputPower_[static_cast<std::size_t>(index)], &damperPower_[static_cast<std::size_t>(index)]);
 }
 
 double MetricAccumulator::pointingError(double t, const double* x, std::size_t stride) const {
@@ -87,6 +119,12 @@ double MetricAccumulator::pointingError(double t, const double* x, std::size_t s
 
 void MetricAccumulator::start(const double* x, std::size_t stride) {
   std::fill(values_.begin(), values_.end(), 0.0);
+  if (energy_) {
+    if (!scratch_) scratch_ = std::make_unique<Energy>(*model_);
+    gather(x, stride, &scratch_->x);
+    energy0_ = diagnostics(*model_, scratch_->x).totalEnergy;
+    inputWork_ = damperWork_ = residual_ = 0;
+  }
   observe(0.0, x, stride);
 }
 
@@ -122,6 +160,7 @@ void MetricAccumulator::observe(double t, const double* x, std::size_t stride) {
       case MetricKind::kPeakDeflection:
         v = std::max(v, std::abs(x[static_cast<std::size_t>(r.index) * stride]));
         break;
+      case MetricKind::kEnergyBalanceResidual: v = residual_; break;
       default: break;
     }
   }
@@ -135,6 +174,15 @@ void MetricAccumulator::step(double t, double h, const double* x, const double* 
     if (r.kind != MetricKind::kPeakInput && r.kind != MetricKind::kRmsInput) continue;
     const double held = u[static_cast<std::size_t>(r.index) * stride];
     values_[k] = r.kind == MetricKind::kPeakInput ? std::max(values_[k], std::abs(held)) : values_[k] + held * held * h;
+  }
+  if (energy_) {  // the works as the single run's integrator adds them (integrators.cpp, rk4StepWithWork)
+    const auto weighted = [h](const std::array<double, 4>& p) { return h / 6 * (p[0] + 2 * p[1] + 2 * p[2] + p[3]); };
+    inputWork_ += weighted(inputPower_);
+    damperWork_ += weighted(damperPower_);
+    gather(x, stride, &scratch_->x);
+    const double energy = diagnostics(*model_, scratch_->x).totalEnergy;
+    const double r = std::abs(energy - energy0_ - inputWork_ - damperWork_);
+    if (std::isnan(r) || r > residual_) residual_ = r;  // NaN (an energy that overflowed) sticks
   }
   observe(t, x, stride);
 }

@@ -1,16 +1,20 @@
 // Requirement metrics of the batch rollout against hand computations: a rigid hub turning about
 // a principal axis under linear feedback (an overdamped second-order system whose settling time,
 // peak rate and input history follow from its two real eigenvalues), a rate damper that
-// saturates for a number of samples known in advance, and every effector coordinate's peak
-// against the full-rate history of the single run.
+// saturates for a number of samples known in advance, every effector coordinate's peak against
+// the full-rate history of the single run, and the energy balance residual against the single
+// closed-loop run's E - E0 - input work - damper work at every step (and RK4's order in dt).
 #include <gtest/gtest.h>
 
 #include <backsub/batch.h>
+#include <backsub/control.h>
+#include <backsub/diagnostics.h>
 #include <backsub/errors.h>
 #include <backsub/integrators.h>
 #include <backsub/metrics.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -192,6 +196,111 @@ TEST(BatchMetrics, RequestsThatDoNotFitTheModelAreRefused) {
   refused({MetricKind::kPeakInput, 99}, "metrics[1].input");
   refused({MetricKind::kPeakDeflection, StateLayout::kRate}, "metrics[1].coordinate");
   refused({MetricKind::kSettlingTime, -1, 0.0}, "metrics[1].band_deg: must be > 0");
+}
+
+// The energy balance: a hub with damped panels and a slosh mass slewing under linear feedback on
+// torque_B (closed loop), and the same spacecraft open loop (the dampers' work only).
+struct EnergyCase {
+  Model model;
+  Eigen::VectorXd x0;
+  ControlSettings control;
+};
+
+EnergyCase energyCase(bool closedLoop) {
+  EnergyCase c{plausibleSpacecraft({{"hinged_rigid_body", 2}, {"linear_spring_mass_damper", 1}}, 11), {}, {}};
+  c.x0 = plausibleState(c.model, 12);
+  c.x0.segment<3>(StateLayout::kRate) *= 0.2;
+  if (closedLoop) {
+    c.control.type = ControlSettings::Kind::kLinearStateFeedback;
+    c.control.period = 0.04;  // a whole number of steps of dt = 0.02 and 0.01
+    c.control.states = {"sigma_BN_0", "sigma_BN_1", "sigma_BN_2", "omega_BN_B_0", "omega_BN_B_1", "omega_BN_B_2"};
+    c.control.inputs = {"torque_B[0]", "torque_B[1]", "torque_B[2]"};
+    c.control.K = Eigen::MatrixXd::Zero(3, 6);
+    c.control.K.leftCols(3) = 200 * Eigen::Matrix3d::Identity();
+    c.control.K.rightCols(3) = 600 * Eigen::Matrix3d::Identity();
+  }
+  return c;
+}
+
+// A controller that changes nothing: a single open-loop run with the loop's work integration.
+class Hold : public Controller {
+ public:
+  void sample(double, const Eigen::VectorXd&, Eigen::VectorXd*) override {}
+};
+
+// The single run (integrate(), RK4, output at every step): the largest |E - E0 - W_in - W_damp|
+// from its energy diagnostic and its InputWork, and the works at the end.
+struct SingleBalance {
+  double residual = 0, inputWork = 0, damperWork = 0;
+};
+SingleBalance singleRun(const EnergyCase& c, double dt, double duration) {
+  ScenarioControl control = makeControl(c.control, c.model);
+  Hold hold;
+  if (!control.controller) {
+    control.loop.controller = &hold;
+    control.loop.period = dt;
+  }
+  InputWork work(c.model);
+  control.loop.work = &work;
+  Evaluator f(c.model);
+  IntegratorSettings rk4;
+  rk4.dt = dt;
+  Eigen::VectorXd x = c.x0;
+  const double E0 = diagnostics(c.model, x).totalEnergy;
+  SingleBalance b;
+  integrate(f, rk4, duration, 1, &x, [&](double, const Eigen::VectorXd& xs) {
+    b.residual = std::max(b.residual, std::abs(diagnostics(c.model, xs).totalEnergy - E0 - work.work() - work.damperWork()));
+    return true;
+  }, control.loop);
+  b.inputWork = work.work();
+  b.damperWork = work.damperWork();
+  return b;
+}
+
+double batchResidual(const EnergyCase& c, double dt, double duration) {
+  BatchModel batch;
+  batch.add(c.model, c.x0, c.control);
+  BatchSettings s;
+  s.dt = dt;
+  s.duration = duration;
+  s.outputEvery = 1000;
+  return rollout(batch, s, {{MetricKind::kPeakBodyRate}, {MetricKind::kEnergyBalanceResidual}})[1];
+}
+
+// The residual is a difference of energies of about 60 J, known to a few of their ulps (7e-15 J):
+// the batch's closed-loop states agree with the single run's to roundoff, not to the bit (the
+// lanes), so the tolerance is 1e-14 E0 (6e-13 J, 0.3 % of the residual; measured: 1.4e-14 J
+// closed loop, the same bits open loop).
+TEST(BatchMetrics, EnergyBalanceResidualIsTheSingleRunsAtEveryStep) {
+  for (const bool closedLoop : {true, false}) {
+    const EnergyCase c = energyCase(closedLoop);
+    const SingleBalance single = singleRun(c, 0.01, 10);
+    const double batch = batchResidual(c, 0.01, 10);
+    const double E0 = diagnostics(c.model, c.x0).totalEnergy;
+    EXPECT_GT(single.residual, 20 * 1e-14 * E0) << closedLoop;  // the tolerance can tell a wrong residual
+    EXPECT_NEAR(batch, single.residual, 1e-14 * std::abs(E0)) << (closedLoop ? "closed" : "open") << " loop";
+  }
+}
+
+// The dampers take energy and the feedback does work, both far larger than the residual (a
+// wrong sign of either work would leave about twice that work); the residual is RK4's error,
+// down by about 2^4 when dt halves.
+TEST(BatchMetrics, EnergyBalanceResidualIsRk4sEnergyError) {
+  for (const bool closedLoop : {true, false}) {
+    const EnergyCase c = energyCase(closedLoop);
+    const SingleBalance single = singleRun(c, 0.01, 10);
+    const double coarse = batchResidual(c, 0.02, 10), fine = batchResidual(c, 0.01, 10);
+    const std::string which = closedLoop ? "closed loop" : "open loop";
+    EXPECT_LT(single.damperWork, 0) << which;
+    EXPECT_LT(fine, 1e-8 * std::abs(single.damperWork)) << which;
+    if (closedLoop) {
+      EXPECT_GT(std::abs(single.inputWork), 1e-3 * std::abs(single.damperWork)) << which;
+      EXPECT_LT(fine, 1e-8 * std::abs(single.inputWork)) << which;
+    }
+    EXPECT_GT(coarse / fine, 8) << which << ": " << coarse << " at dt = 0.02, " << fine << " at dt = 0.01";
+    std::printf("%s: residual %.3e (dt 0.02) %.3e (dt 0.01), ratio %.2f; W_in %.4e, W_damp %.4e J\n", which.c_str(),
+                coarse, fine, coarse / fine, single.inputWork, single.damperWork);
+  }
 }
 
 }  // namespace

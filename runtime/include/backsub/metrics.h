@@ -5,7 +5,9 @@
 // accumulator per instance; a single run can use one the same way.
 
 #include <Eigen/Core>
+#include <array>
 #include <limits>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -26,8 +28,11 @@ enum class MetricKind {
   kRmsInput,            // likewise: sqrt(integral of u^2 dt / duration), exact for the held inputs
   kSaturatedTime,       // s: time input `index` spent clipped to its limit
   kPeakDeflection,      // units of state entry `index` (an effector coordinate): the largest |q|
+  kEnergyBalanceResidual,  // J: the largest |E(t) - E(0) - W_in(t) - W_damp(t)| (E the total
+                           // energy, diagnostics.h; the works as InputWork integrates them), t = 0
+                           // included: the integration's energy error net of the loads' work
 };
-inline constexpr int kNumMetricKinds = 8;
+inline constexpr int kNumMetricKinds = 9;
 
 // The kinds' names in campaign files and Python ("final_pointing_error", ...), and their units.
 const char* metricKindName(MetricKind kind);
@@ -48,16 +53,30 @@ struct MetricRequest {
 // or a settling band that is not > 0.
 void checkMetricRequest(const MetricRequest& r, const StateLayout& layout, Eigen::Index inputs, const std::string& where);
 
-// One run's metrics, step by step. Allocation-free after construction.
+// One run's metrics, step by step. Allocation-free after construction, except that start()
+// allocates the energy balance's scratch (an InputWork, its two full-matrix workspaces) when a
+// request needs it; release() frees it.
 class MetricAccumulator {
  public:
-  MetricAccumulator(const std::vector<MetricRequest>& requests, const ControlSettings& control, double duration);
+  // `model` (kept by reference) is needed by kEnergyBalanceResidual only (std::invalid_argument
+  // when such a request has none).
+  MetricAccumulator(const std::vector<MetricRequest>& requests, const ControlSettings& control, double duration,
+                    const Model* model = nullptr);
+  MetricAccumulator(MetricAccumulator&&) noexcept;
+  ~MetricAccumulator();
   // The initial state (t = 0).
   void start(const double* x, std::size_t stride);
+  // True when some request needs stage(): the loads' powers at the RK4 stages (kEnergyBalanceResidual).
+  bool needsStages() const { return energy_; }
+  // With needsStages(), at each of the four RK4 stages (0..3) of the next step, in order: the
+  // stage's state x and the inputs u held over the step. Costs three full-matrix evaluations.
+  void stage(int index, const double* x, const double* u, std::size_t stride);
   // After each step of size h ending at t with state x; u the inputs held over that step.
   void step(double t, double h, const double* x, const double* u, std::size_t stride);
   // The values in request order; saturatedTime per input (null: no limits, 0 s).
   void finish(const double* saturatedTime, double* values) const;
+  // Frees start()'s scratch (finish() still gives the values).
+  void release();
 
   // The pointing error at (t, x), degrees.
   double pointingError(double t, const double* x, std::size_t stride) const;
@@ -74,6 +93,13 @@ class MetricAccumulator {
   Eigen::Vector3d fixedReference_ = Eigen::Vector3d::Zero();
   std::vector<double> values_;  // running value per request (peaks, sums of squares, ...)
   double lastError_ = 0, lastTime_ = 0;  // the previous step's pointing error and time (settling)
+  // The energy balance: E(0), the works so far, the largest residual, the stages' powers.
+  const Model* model_ = nullptr;
+  bool energy_ = false;
+  struct Energy;
+  std::unique_ptr<Energy> scratch_;
+  double energy0_ = 0, inputWork_ = 0, damperWork_ = 0, residual_ = 0;
+  std::array<double, 4> inputPower_{}, damperPower_{};
 };
 
 }  // namespace backsub

@@ -27,6 +27,9 @@ class BatchSink {
   virtual void start(std::size_t instance, const double* x, std::size_t stride) = 0;
   virtual void step(std::size_t instance, double t, double h, const double* x, const double* u,
                     std::size_t stride) = 0;
+  // With BatchJob::stages: at each RK4 stage (0..3) of every step, before step(), the stage's
+  // state and the inputs held over the step, of every instance still alive (the energy balance).
+  virtual void stage(std::size_t instance, int index, const double* x, const double* u, std::size_t stride) = 0;
 };
 
 // The instances' controllers, on the generic side (batch.cpp: they are the scalar controllers
@@ -52,6 +55,7 @@ struct BatchJob {
   BatchSink* sink = nullptr;
   BatchControl* control = nullptr;  // null: every instance open loop
   bool stepwise = false;            // call sink->start and sink->step (the metrics)
+  bool stages = false;              // and sink->stage (with stepwise)
   std::atomic<std::size_t>* nextGroup = nullptr;  // lane groups are taken in this order
   std::atomic<bool>* stopped = nullptr;
 };

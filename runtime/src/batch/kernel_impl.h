@@ -131,7 +131,18 @@ void runGroup(const BatchJob& job, unsigned worker, std::size_t first) {
       job.sink->output(worker, first + l, k, laneStates() + l, inputLanes.data() + l, W, failedStep[l] == 0);
     }
   };
-  const auto f = [&](const V& in, V* out) { derivatives(model, ws, in, u, out); };
+  // The stages' states lane by lane, for the sink's stage() (the energy balance's powers).
+  std::vector<double> stageLanes(job.stages ? static_cast<std::size_t>(n) * W : 0);
+  int stage = 0;
+  const auto f = [&](const V& in, V* out) {
+    derivatives(model, ws, in, u, out);
+    if (!job.stages) return;
+    store(in, &stageLanes);
+    for (std::size_t l = 0; l < count; ++l) {
+      if (failedStep[l] == 0) job.sink->stage(first + l, stage, stageLanes.data() + l, inputLanes.data() + l, W);
+    }
+    ++stage;
+  };
 
   if (job.stepwise) {
     for (std::size_t l = 0; l < count; ++l) job.sink->start(first + l, laneStates() + l, W);
@@ -146,6 +157,7 @@ void runGroup(const BatchJob& job, unsigned worker, std::size_t first) {
     }
     const double h = rk4StepSize(i, job.steps, job.dt, job.duration);
     previous = x;
+    stage = 0;
     rk4Stages(f, B(h), &x, &k1, &k2, &k3, &k4, &tmp);
     switchShadowSets(&x);
     stored = false;
