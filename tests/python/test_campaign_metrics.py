@@ -16,7 +16,7 @@ from backsub import InputError, _core
 from backsub._campaign_report import plot_metrics, requirement_rows
 from backsub._campaign_run import run_campaign
 from backsub.campaign import Campaign
-from conftest import write_json
+from conftest import run_cli, write_json
 from test_campaign import assert_same
 
 SLEW = os.path.join(os.environ["BACKSUB_SCENARIOS"], "..", "examples", "slew.json")
@@ -234,3 +234,72 @@ def test_a_batch_refusal_names_the_run_not_the_lane(monkeypatch):
     monkeypatch.setattr(_core, "batch_rollout", refuse)
     with pytest.raises(InputError, match=r"^runs\[6\]\.control\.period: 0.105 s"):
         compute_batch(worker_document(c), [5, 6, 7])
+
+
+def csv_energy_residual(tmp_path, system, name):
+    """max |total_energy - E0 - input_work - damper_work| over every step of the single
+    closed-loop run (`backsub simulate`, output every step) of a System, and its largest |E|."""
+    from backsub.plot import read_csv
+    doc = json.loads(system.to_json())
+    doc["simulation"]["output_every"] = 1
+    path = write_json(tmp_path / f"{name}.json", doc)
+    csv = tmp_path / f"{name}.csv"
+    run_cli("simulate", path, "--out", str(csv))
+    c = read_csv(csv)
+    e = c["total_energy"]
+    residual = np.abs(e - e[0] - c["input_work"] - c["damper_work"])
+    return residual.max(), np.abs(e).max(), c["input_work"][-1], c["damper_work"][-1]
+
+
+def test_energy_balance_residual_is_the_single_runs_csv_and_a_requirement(tmp_path):
+    """The batch's energy_balance_residual against the CSV of each run's own `backsub simulate`
+    (a different program path: the single run's integrator and InputWork, written and read back as
+    text), through batch_rollout and through a campaign metric with a requirement that half the
+    runs meet."""
+    assert _core.metric_kinds()["energy_balance_residual"] == (None, "J")
+    # dt = 0.1 s (the sample period): an RK4 energy error of about 5e-11 J, far above roundoff.
+    doc = slew_doc(runs=4, overrides={"simulation.duration": 20, "simulation.dt": 0.1},
+                   metrics={"energy": {"kind": "energy_balance_residual"}})
+    systems = [Campaign(doc, "c.json").system(r)[0] for r in range(4)]
+    refs = [csv_energy_residual(tmp_path, s, f"run{r}") for r, s in enumerate(systems)]
+    residual = np.array([r[0] for r in refs])
+    scale = max(r[1] for r in refs)
+    # The works are real (the feedback's about 2e-2 J, the lightly excited panel's damper about
+    # -1e-6 J) and the residual (RK4's energy error, about 1e-10 J) is far below both.
+    for (res, _, w_in, w_damp) in refs:
+        assert w_damp < 0 and res < 1e-6 * abs(w_in) and res < 1e-3 * -w_damp
+    out = _core.batch_rollout(systems, metrics=[{"kind": "energy_balance_residual"}, {"kind": "peak_body_rate"}])
+    # A difference of energies: known to a few ulps of the largest |E| (1e-14 of it, well below
+    # the residual itself).
+    assert residual.min() > 100 * 1e-14 * scale
+    np.testing.assert_allclose(out["metrics"][:, 0], residual, rtol=0, atol=1e-14 * scale)
+    # As a campaign metric: units J, judged against a threshold between the second and third.
+    ordered = np.sort(residual)
+    threshold = (ordered[1] + ordered[2]) / 2
+    doc["metrics"]["energy"]["requirement"] = f"<= {threshold!r}"
+    c = Campaign(doc, "c.json")
+    ds = run_campaign(c, str(tmp_path / "r"), workers=0, progress=False)
+    np.testing.assert_allclose(ds.energy.values, residual, rtol=0, atol=1e-14 * scale)
+    assert ds.energy.attrs == {"units": "J", "kind": "energy_balance_residual", "requirement": f"<= {threshold!r}"}
+    [row] = requirement_rows(ds, c.metrics)
+    assert (row["passing"], row["runs"]) == (2, 4)
+    assert sorted(run for run, _, _ in row["worst"][:2]) == sorted(np.argsort(-residual)[:2])
+
+
+
+def test_energy_balance_residual_open_loop_is_the_energy_drift_of_a_tumbling_hub():
+    """Open loop, no inputs and no dampers: the residual is max |E(t) - E(0)| over every step, E
+    computed here from the state history (1/2 omega . I omega of a rigid hub at rest in N), on a
+    tumble whose RK4 energy error a coarse step makes visible."""
+    import backsub
+    doc = json.loads(json.dumps(SPINNER))
+    doc["hub"]["omega_BN_B"] = [0.3, 0.02, 0.3]  # near the intermediate axis: not a steady spin
+    doc["simulation"].update(dt=0.5, duration=20.0, output_every=1)
+    out = _core.batch_rollout([backsub.from_dict(doc)._system], metrics=[{"kind": "energy_balance_residual"}])
+    names = list(out["state_names"])
+    omega = out["states"][0][:, [names.index(f"hub.omega_BN_B[{i}]") for i in range(3)]]
+    I = np.array(doc["hub"]["I_Bc_B"])
+    e = 0.5 * np.einsum("ti,ij,tj->t", omega, I, omega)
+    drift = np.abs(e - e[0]).max()
+    assert drift > 1e-8 * e[0]  # RK4's error, far above roundoff
+    assert out["metrics"][0, 0] == pytest.approx(drift, rel=1e-9)
