@@ -3,7 +3,8 @@
 // single-instance runs of integrate(). Throughput is the items_per_second counter
 // (instance-steps per second). ClosedLoop (issue 26): the same instances under linear state
 // feedback sampled every 10 steps, one at a time and batched, and batched with six requirement
-// metrics accumulated at every step.
+// metrics accumulated at every step, and with those and energy_balance_residual (the loads'
+// powers at every RK4 stage: full-matrix evaluations on the generic side).
 #include <backsub/batch.h>
 #include <backsub/control.h>
 #include <backsub/integrators.h>
@@ -71,7 +72,7 @@ std::vector<MetricRequest> sixMetrics() {
 }
 
 // The batch rollout of `batch`. state.range(0): threads; range(1): SIMD target (0 sse2, 1 avx2);
-// range(2): with the metrics (1) or without (0).
+// range(2): without metrics (0), with the six (1), with the six and energy_balance_residual (2).
 void batched(benchmark::State& state, const BatchModel& (*instances)()) {
   const BatchModel& batch = instances();
   BatchSettings s;
@@ -81,6 +82,7 @@ void batched(benchmark::State& state, const BatchModel& (*instances)()) {
   s.threads = static_cast<unsigned>(state.range(0));
   s.simd = state.range(1) ? SimdTarget::kAvx2 : SimdTarget::kSse2;
   if (state.range(2)) s.metrics = sixMetrics();
+  if (state.range(2) == 2) s.metrics.push_back({MetricKind::kEnergyBalanceResidual});
   if (!cpuSupports(*s.simd)) {
     state.SkipWithError("this CPU lacks the SIMD target");
     return;
@@ -142,7 +144,7 @@ const bool registered = [] {
       ->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("ClosedLoop/Batch", batched, &controlledBatch)
       ->ArgNames({"threads", "avx2", "metrics"})
-      ->Args({1, 1, 0})->Args({1, 1, 1})
+      ->Args({1, 1, 0})->Args({1, 1, 1})->Args({1, 1, 2})
       ->Unit(benchmark::kMillisecond)->UseRealTime();
   return true;
 }();

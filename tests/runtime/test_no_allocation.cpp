@@ -221,7 +221,8 @@ TEST(NoAllocation, InputsSteppingAndFeedback) {
 }
 
 // The batch rollout allocates only before each lane group starts stepping: a run 200 times as
-// long (with the same number of outputs) allocates exactly as often, on one thread and on two.
+// long (with the same number of outputs) allocates exactly as often, on one thread and on two,
+// without metrics and with the energy balance's (its scratch is allocated at each start).
 TEST(NoAllocation, BatchRolloutStepLoop) {
   BatchModel batch;
   for (std::uint64_t i = 0; i < 6; ++i) {
@@ -231,29 +232,35 @@ TEST(NoAllocation, BatchRolloutStepLoop) {
     x.segment<3>(StateLayout::kPosition) = Vec3(7000e3, 0, 0);
     batch.add(sc, x);
   }
-  for (unsigned threads : {1u, 2u}) {
-    const auto allocations = [&](double duration) {
-      BatchSettings s;
-      s.dt = 1e-3;
-      s.duration = duration;
-      s.outputEvery = 1000000;  // t = 0 and the end only
-      s.threads = threads;
-      const BatchShape shape = batchShape(batch, s);
-      std::vector<double> states(shape.instances * shape.outputs * shape.states);
-      std::vector<double> diags(shape.instances * shape.outputs * BatchShape::kDiagnostics);
-      std::vector<double> finals(shape.instances * shape.states);
-      std::vector<std::int64_t> failed(shape.instances);
-      const Counts before = now();
-      const BatchStats stats = batchRollout(batch, s, {states.data(), diags.data(), finals.data(), failed.data()});
-      const Counts after = now();
-      EXPECT_EQ(stats.failed, 0u);
-      return std::pair<long, long>(after.newCalls - before.newCalls, after.mallocCalls - before.mallocCalls);
-    };
-    allocations(0.01);  // the process's first threads allocate once, on their first start
-    const auto shortRun = allocations(0.01);  // 10 steps
-    const auto longRun = allocations(2.0);    // 2000 steps
-    EXPECT_GT(shortRun.first + shortRun.second, 0);  // the setup is seen
-    EXPECT_EQ(shortRun, longRun) << threads << " threads";
+  for (const bool energy : {false, true}) {
+    for (unsigned threads : {1u, 2u}) {
+      const auto allocations = [&](double duration) {
+        BatchSettings s;
+        if (energy) s.metrics = {{MetricKind::kEnergyBalanceResidual}, {MetricKind::kPeakBodyRate}};
+        s.dt = 1e-3;
+        s.duration = duration;
+        s.outputEvery = 1000000;  // t = 0 and the end only
+        s.threads = threads;
+        const BatchShape shape = batchShape(batch, s);
+        std::vector<double> states(shape.instances * shape.outputs * shape.states);
+        std::vector<double> diags(shape.instances * shape.outputs * BatchShape::kDiagnostics);
+        std::vector<double> finals(shape.instances * shape.states);
+        std::vector<std::int64_t> failed(shape.instances);
+        std::vector<double> metrics(shape.instances * shape.metrics);
+        BatchOutputs o{states.data(), diags.data(), finals.data(), failed.data()};
+        o.metrics = metrics.data();
+        const Counts before = now();
+        const BatchStats stats = batchRollout(batch, s, o);
+        const Counts after = now();
+        EXPECT_EQ(stats.failed, 0u);
+        return std::pair<long, long>(after.newCalls - before.newCalls, after.mallocCalls - before.mallocCalls);
+      };
+      allocations(0.01);  // the process's first threads allocate once, on their first start
+      const auto shortRun = allocations(0.01);  // 10 steps
+      const auto longRun = allocations(2.0);    // 2000 steps
+      EXPECT_GT(shortRun.first + shortRun.second, 0);  // the setup is seen
+      EXPECT_EQ(shortRun, longRun) << threads << " threads" << (energy ? ", energy_balance_residual" : "");
+    }
   }
 }
 
