@@ -1,8 +1,9 @@
 #pragma once
 // Requirement metrics of one run, accumulated at every integrator step (not from the thinned
-// outputs): pointing, settling, body rate, inputs, saturation and effector deflections, as a
-// GN&C review states its requirements (docs/batch.md, "Metrics"). The batch rollout keeps one
-// accumulator per instance; a single run can use one the same way.
+// outputs): pointing, settling, body rate, inputs, saturation, effector deflections and the
+// energy balance net of the loads' work, as a GN&C review states its requirements (docs/batch.md,
+// "Metrics"). The batch rollout keeps one accumulator per instance; a single run can use one the
+// same way (calling stage() at its RK4 stages for the energy balance).
 
 #include <Eigen/Core>
 #include <array>
