@@ -75,11 +75,13 @@ def summarize(c, runs, drawn, out, systems):
     applied[:, model] = model_values[:, [column[names[k]] for k in model]]
     if control:
         applied[:, [names.index(n) for n in control]] = _control_values(systems, control)
-    for i, (run, values) in enumerate(zip(runs, drawn)):
-        want = [v for p, x in values.items() for _, v in flatten(p, x)]
-        for n, a, w in zip(names, applied[i], want):
+    # The drawn values in the order of `names` (flatten's: each value's entries in C order).
+    want = np.array([np.concatenate([np.asarray(x, float).ravel() for x in values.values()] or [[]])
+                     for values in drawn]).reshape(applied.shape)
+    for i in np.flatnonzero((applied != want).any(axis=1))[:1]:
+        for n, a, w in zip(names, applied[i], want[i]):
             if a != w:
-                raise RuntimeError(f"runs[{run}]: {n}: drawn {w!r} but the model has {a!r}")
+                raise RuntimeError(f"runs[{runs[i]}]: {n}: drawn {float(w)!r} but the model has {a!r}")
     states, diags = out["states"], out["diagnostics"]
     coord_names = coordinate_paths(out["state_names"])
     coords = [out["state_names"].index(n) for n in coord_names]
@@ -297,15 +299,27 @@ def worker_document(c):
     return json.dumps(doc, sort_keys=True)
 
 
+# What the campaign's own LocalCluster leaves out of Dask's defaults: the periodic callbacks of the
+# scheduler and the nannies (in this process) and of the workers that serve a dashboard or catch a
+# blocked event loop (every 20 ms tick, 100 ms memory poll, 500 ms system monitor, 10 ms profile
+# samples): about a tenth of a core on two workers, taken from the runs (docs/benchmarks.md).
+_QUIET_CLUSTER = {"distributed.admin.tick.interval": "1s", "distributed.admin.system-monitor.interval": "10s",
+                  "distributed.worker.memory.monitor-interval": "1s", "distributed.worker.profile.enabled": False,
+                  "distributed.scheduler.work-stealing-interval": "1s"}
+
+
 def local_cluster(workers):
     """A LocalCluster of `workers` processes, one thread each, every socket on 127.0.0.1: Dask
     2022.12 binds the scheduler's HTTP server (even with the dashboard off) and each worker's to
-    every interface unless given an address."""
+    every interface unless given an address. Its monitoring callbacks are slowed (_QUIET_CLUSTER);
+    a scheduler the user gives keeps its own settings."""
+    import dask
     from distributed import LocalCluster
-    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                        dashboard_address=None,
-                        scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
-                        worker_dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
+    with dask.config.set(_QUIET_CLUSTER):  # read when the scheduler, nannies and workers start
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                            dashboard_address=None,
+                            scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
+                            worker_dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
 
 
 def run_campaign(c, out, scheduler=None, workers=None, batch_size=None, progress=True):
