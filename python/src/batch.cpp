@@ -20,6 +20,7 @@
 #include <backsub/batch.h>
 #include <backsub/detail/json_document.h>
 #include <backsub/detail/overrides.h>
+#include <backsub/detail/scenario_document.h>
 #include <backsub/errors.h>
 #include <backsub/limits.h>
 #include <backsub/scenario.h>
@@ -270,9 +271,10 @@ py::dict batchRollout(const std::vector<std::shared_ptr<System>>& systems, unsig
 
 std::shared_ptr<System> withOverrides(const System& s, const std::string& overrides, const std::string& where) {
   const Json o = backsub::detail::parseDocument(overrides, where + ": overrides");
-  const Json doc = detail::applyOverrides(Json::parse(scenarioToJson(s.scenario)), o, where);
+  if (!s.document) s.document = std::make_shared<const Json>(Json::parse(scenarioToJson(s.scenario)));
+  const Json doc = detail::applyOverrides(*s.document, o, where);
   try {
-    return std::make_shared<System>(parseScenario(doc.dump(), where));
+    return std::make_shared<System>(detail::parseScenarioDocument(doc, where));
   } catch (const InputError& e) {
     throw InputError(where + ": " + e.what());
   }

@@ -7,6 +7,8 @@
 
 #include <memory>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <backsub/model.h>
 #include <backsub/scenario.h>
 
@@ -18,6 +20,10 @@ namespace py = pybind11;
 struct System {
   Scenario scenario;
   std::shared_ptr<const Model> model;
+  // The scenario as a JSON document, made by the first with_overrides() of this System (the GIL
+  // held: nothing else reads or writes it) and kept for the next: a campaign derives every run
+  // from one base System.
+  mutable std::shared_ptr<const nlohmann::json> document;
 
   explicit System(Scenario s) : scenario(std::move(s)), model(std::make_shared<Model>(buildModel(scenario))) {}
 };

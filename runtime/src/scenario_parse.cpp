@@ -13,6 +13,7 @@
 #include <backsub/scenario.h>
 
 #include <backsub/detail/json_document.h>
+#include <backsub/detail/scenario_document.h>
 
 namespace backsub {
 namespace {
@@ -321,7 +322,11 @@ void loadGainFile(Scenario* s, const std::string& source) {
 }
 
 Scenario parseScenario(std::string_view text, const std::string& source) {
-  Scenario s = readScenario(detail::parseDocument(text, source), source);
+  return detail::parseScenarioDocument(detail::parseDocument(text, source), source);
+}
+
+Scenario detail::parseScenarioDocument(const json& doc, const std::string& source) {
+  Scenario s = readScenario(doc, source);
   loadGainFile(&s, source);
   validateScenario(s);
   return s;
