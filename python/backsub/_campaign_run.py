@@ -59,6 +59,17 @@ def _control_values(systems, names):
     return values
 
 
+def _max_abs(states, coords):
+    """(runs, len(coords)): the largest |value| of each listed state entry over the outputs. Run by
+    run: numpy's fancy index on the last axis of the whole (runs, outputs, states) array took 30 ms
+    of a 64-run batch, one run's 0.07 ms."""
+    result = np.zeros((states.shape[0], len(coords)))
+    if coords:
+        for i in range(states.shape[0]):
+            result[i] = np.nanmax(np.abs(states[i][:, coords]), axis=0)
+    return result
+
+
 def summarize(c, runs, drawn, out, systems):
     names = [n for p, v in drawn[0].items() for n, _ in flatten(p, v)]
     # The #1164 lesson: every dispersed value is read back from the batch model (the controller's
@@ -96,8 +107,7 @@ def summarize(c, runs, drawn, out, systems):
             "coordinate": np.asarray([out["state_names"][k] for k in coords], object),
             "parameters": applied,
             "final_state": out["final_states"],
-            "max_abs_coordinate": np.nanmax(np.abs(states[:, :, coords]), axis=1) if coords else
-                                  np.zeros((len(runs), 0)),
+            "max_abs_coordinate": _max_abs(states, coords),
             "energy_drift": np.nanmax(np.abs(energy - energy[:, :1]), axis=1),
             "momentum_drift": np.nanmax(np.linalg.norm(h - h[:, :1, :], axis=2), axis=1),
             "failed_step": out["failed_step"],
