@@ -12,6 +12,7 @@ import logging
 import os
 import re
 import sys
+import threading
 
 import numpy as np
 
@@ -332,17 +333,61 @@ def local_cluster(workers):
                             worker_dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
 
 
+class _ClusterStart:
+    """local_cluster(workers) started on a thread: its processes start (imports, handshakes) while
+    this one checks every run's scenario (Campaign.check_runs), instead of one after the other."""
+
+    def __init__(self, workers):
+        self.cluster, self._error = None, None
+        self._thread = threading.Thread(target=self._start, args=(workers,), name="backsub cluster start",
+                                        daemon=True)
+        self._thread.start()
+
+    def _start(self, workers):
+        try:
+            self.cluster = local_cluster(workers)
+        except BaseException as e:  # raised where the cluster is wanted
+            self._error = e
+
+    def get(self):
+        self._thread.join()
+        if self._error is not None:
+            raise self._error
+        return self.cluster
+
+    def close(self):
+        self._thread.join()
+        if self.cluster is not None:
+            self.cluster.close()
+
+
+def _complete(out, c):
+    """Whether `out` already holds every run of `c` (then no cluster is started ahead)."""
+    try:
+        m = read_manifest(out)
+    except (InputError, OSError):
+        return False
+    return m["campaign"] == c.digest and len({r for p in m["pieces"] for r in p["runs"]}) == c.runs
+
+
 def run_campaign(c, out, scheduler=None, workers=None, batch_size=None, progress=True):
     """Computes every run not yet in `out`; returns the combined results Dataset."""
-    c.check_runs()
-    store = Store(out, c)
+    start = None
+    if c.checks_runs() and scheduler is None and workers != 0 and not _complete(out, c):
+        start = _ClusterStart(workers or os.cpu_count() or 1)
     try:
-        return _run(c, store, out, scheduler, workers, batch_size, progress)
+        c.check_runs()
+        store = Store(out, c)
+        try:
+            return _run(c, store, out, scheduler, workers, batch_size, progress, start)
+        finally:
+            store.close()
     finally:
-        store.close()
+        if start is not None:
+            start.close()
 
 
-def _run(c, store, out, scheduler, workers, batch_size, progress):
+def _run(c, store, out, scheduler, workers, batch_size, progress, start=None):
     from tqdm import tqdm
     done = store.done()
     todo = [r for r in range(c.runs) if r not in done]
@@ -359,9 +404,11 @@ def _run(c, store, out, scheduler, workers, batch_size, progress):
     elif batches:
         from distributed import Client, as_completed
         cluster = None
-        if scheduler is None:
-            cluster = local_cluster(workers or os.cpu_count() or 1)
-        client = Client(scheduler or cluster)
+        if start is not None:
+            client_of = start.get()  # closed by run_campaign
+        elif scheduler is None:
+            cluster = client_of = local_cluster(workers or os.cpu_count() or 1)
+        client = Client(scheduler or client_of)
         try:
             futures = [client.submit(compute_batch, doc, runs, pure=False) for runs in batches]
             for future in as_completed(futures):

@@ -268,9 +268,13 @@ class Campaign:
         """Builds every run's scenario once before the first run when a controller field is
         dispersed: a drawn period that is not a whole number of steps (or any other invalid
         controller) is refused naming the run and the field, not hours into the campaign."""
-        if any(re.match(r"control(\.|\[|$)", d.path) for d in self.dispersions):
+        if self.checks_runs():
             for r in range(self.runs):
                 self.system(r)
+
+    def checks_runs(self):
+        """Whether check_runs builds every run (a controller field is dispersed)."""
+        return any(re.match(r"control(\.|\[|$)", d.path) for d in self.dispersions)
 
     def _int(self, key, lo, default=None):
         v = self.doc.get(key, default)
