@@ -1,11 +1,22 @@
 """Scheduling overhead of a campaign: N default-sized runs (scenarios/default.json, 100 s) through
 `run_campaign` on a running 2-worker LocalCluster (started first: its start-up is reported
 apart), against the same runs in-process on 2 threads: compute_batch (draws, scenario builds, rollout,
-summaries: what a task does) and the bare batch_rollout of the pre-built systems. Usage: PYTHONPATH=build/python python3 bench/campaign_overhead.py [RUNS] [BATCH]"""
+summaries: what a task does) and the bare batch_rollout of the pre-built systems. Usage: PYTHONPATH=build/python python3 bench/campaign_overhead.py [RUNS] [BATCH]
+
+--closed-loop: the closed-loop campaign of bench/closed_loop_campaign.json (RUNS of them, default
+the file's 10,000) measured the same way, against the bare rollout with histories and metrics on
+one thread in one process (SAMPLE runs, default 512, scaled to RUNS on two cores): what a task
+does on one thread (compute_batch), the campaign on a running 2-worker LocalCluster, and the whole
+command (`python3 -m backsub campaign FILE --out DIR --workers 2 --report`, cluster, plots and
+report included). Wall and CPU seconds (this process, the workers, the command's children) and the
+load average before each. Usage: ... campaign_overhead.py --closed-loop [RUNS] [SAMPLE]
+[--no-end-to-end]"""
 
 import json
 import logging
 import os
+import resource
+import subprocess
 import sys
 import tempfile
 import time
@@ -13,11 +24,81 @@ import time
 from distributed import LocalCluster
 
 from backsub import _core
-from backsub._campaign_run import compute_batch, run_campaign, worker_document
+from backsub._campaign_run import compute_batch, local_cluster, run_campaign, worker_document
 from backsub.campaign import Campaign
 
 
+def _cpu_of(processes):
+    return sum(sum(p.cpu_times()[:2]) for p in processes)
+
+
+def closed_loop(args):
+    import psutil
+    here = os.path.dirname(os.path.abspath(__file__))
+    end_to_end = "--no-end-to-end" not in args
+    args = [a for a in args if a != "--no-end-to-end"]
+    with open(os.path.join(here, "closed_loop_campaign.json"), encoding="utf-8") as f:
+        doc = json.load(f)
+    doc["scenario"] = os.path.join(here, doc["scenario"])
+    runs = int(args[0]) if args else doc["runs"]
+    sample = min(int(args[1]) if len(args) > 1 else 512, runs)
+    doc["runs"] = runs
+    c = Campaign(doc, "bench")
+    out = {"runs": runs, "sample": sample, "batch_size": c.batch_size}
+
+    def timed(name, f):
+        load = os.getloadavg()[0]
+        t0, c0 = time.perf_counter(), time.process_time()
+        r = f()
+        out[name] = {"wall_s": round(time.perf_counter() - t0, 3), "cpu_s": round(time.process_time() - c0, 3),
+                     "load": round(load, 2)}
+        return r
+
+    wdoc = worker_document(c)
+    compute_batch(wdoc, [0])  # the worker's campaign built once, as in a worker
+    timed("task_1_thread", lambda: compute_batch(wdoc, list(range(sample)), threads=1))
+    systems = [c.system(r)[0] for r in range(sample)]
+    timed("rollout_with_metrics_1_thread",
+          lambda: _core.batch_rollout(systems, threads=1, histories=True, metrics=c.metric_requests()))
+    del systems
+    rollout = out["rollout_with_metrics_1_thread"]
+    # The bare rollout of every run on two cores: the floor the campaign is measured against.
+    floor_wall = runs / sample * rollout["wall_s"] / 2
+    floor_cpu = runs / sample * rollout["cpu_s"]
+    out["floor_2_cores_s"] = round(floor_wall, 2)
+    out["task_overhead"] = round(out["task_1_thread"]["wall_s"] / rollout["wall_s"] - 1, 4)
+    cluster = timed("cluster_startup", lambda: local_cluster(2))
+    workers = psutil.Process().children(recursive=True)
+    w0 = _cpu_of(workers)
+    with tempfile.TemporaryDirectory() as folder:
+        timed("campaign_2_workers", lambda: run_campaign(c, folder, scheduler=cluster.scheduler_address,
+                                                           progress=False))
+    out["campaign_2_workers"]["worker_cpu_s"] = round(_cpu_of(workers) - w0, 3)
+    cluster.close()
+    camp = out["campaign_2_workers"]
+    out["campaign_overhead"] = round(camp["wall_s"] / floor_wall - 1, 4)
+    out["campaign_cpu_overhead"] = round((camp["cpu_s"] + camp["worker_cpu_s"]) / floor_cpu - 1, 4)
+    if end_to_end:
+        with tempfile.TemporaryDirectory() as folder:
+            path = os.path.join(folder, "campaign.json")
+            with open(path, "w", encoding="utf-8") as f:
+                json.dump(doc, f)
+            command = [sys.executable, "-m", "backsub", "campaign", path, "--out", os.path.join(folder, "RESULTS"),
+                       "--workers", "2", "--report", "--no-progress"]
+            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            timed("end_to_end", lambda: subprocess.run(command, check=True, stdout=subprocess.DEVNULL))
+            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        e = out["end_to_end"]
+        e["cpu_s"] = round(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime, 3)  # the command and its workers
+        out["end_to_end_overhead"] = round(e["wall_s"] / floor_wall - 1, 4)
+        out["end_to_end_cpu_overhead"] = round(e["cpu_s"] / floor_cpu - 1, 4)
+    out["load_after"] = [round(x, 2) for x in os.getloadavg()]
+    print(json.dumps(out))
+
+
 def main():
+    if "--closed-loop" in sys.argv[1:]:
+        return closed_loop([a for a in sys.argv[1:] if a != "--closed-loop"])
     here = os.path.dirname(os.path.abspath(__file__))
     runs = int(sys.argv[1]) if len(sys.argv) > 1 else 512
     batch = int(sys.argv[2]) if len(sys.argv) > 2 else 64
