@@ -5,7 +5,8 @@ summaries: what a task does) and the bare batch_rollout of the pre-built systems
 
 --closed-loop: the closed-loop campaign of bench/closed_loop_campaign.json (RUNS of them, default
 the file's 10,000) measured the same way, against the bare rollout with histories and metrics on
-one thread in one process (SAMPLE runs, default 512, scaled to RUNS on two cores): what a task
+one thread in one process (SAMPLE runs, default 512, scaled to RUNS on two cores; and on two
+threads, scaled to RUNS: the floor with both cores busy): what a task
 does on one thread (compute_batch), the campaign on a running 2-worker LocalCluster, and the whole
 command (`python3 -m backsub campaign FILE --out DIR --workers 2 --report`, cluster, plots and
 report included). Wall and CPU seconds (this process, the workers, the command's children) and the
@@ -60,8 +61,15 @@ def closed_loop(args):
     systems = [c.system(r)[0] for r in range(sample)]
     timed("rollout_with_metrics_1_thread",
           lambda: _core.batch_rollout(systems, threads=1, histories=True, metrics=c.metric_requests()))
+    # Two threads on the two cores: what the machine gives two lanes of work at once (shared
+    # caches, memory, and whatever else runs), the fairer floor under load.
+    timed("rollout_with_metrics_2_threads",
+          lambda: _core.batch_rollout(systems, threads=2, histories=True, metrics=c.metric_requests()))
     del systems
     rollout = out["rollout_with_metrics_1_thread"]
+    two = out["rollout_with_metrics_2_threads"]
+    out["floor_2_threads_s"] = round(runs / sample * two["wall_s"], 2)
+    out["floor_2_threads_cpu_s"] = round(runs / sample * two["cpu_s"], 2)
     # The bare rollout of every run on two cores: the floor the campaign is measured against.
     floor_wall = runs / sample * rollout["wall_s"] / 2
     floor_cpu = runs / sample * rollout["cpu_s"]
@@ -78,6 +86,7 @@ def closed_loop(args):
     camp = out["campaign_2_workers"]
     out["campaign_overhead"] = round(camp["wall_s"] / floor_wall - 1, 4)
     out["campaign_cpu_overhead"] = round((camp["cpu_s"] + camp["worker_cpu_s"]) / floor_cpu - 1, 4)
+    out["campaign_overhead_vs_2_threads"] = round(camp["wall_s"] / out["floor_2_threads_s"] - 1, 4)
     if end_to_end:
         with tempfile.TemporaryDirectory() as folder:
             path = os.path.join(folder, "campaign.json")
@@ -92,6 +101,8 @@ def closed_loop(args):
         e["cpu_s"] = round(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime, 3)  # the command and its workers
         out["end_to_end_overhead"] = round(e["wall_s"] / floor_wall - 1, 4)
         out["end_to_end_cpu_overhead"] = round(e["cpu_s"] / floor_cpu - 1, 4)
+        out["end_to_end_overhead_vs_2_threads"] = round(e["wall_s"] / out["floor_2_threads_s"] - 1, 4)
+        out["end_to_end_cpu_overhead_vs_2_threads"] = round(e["cpu_s"] / out["floor_2_threads_cpu_s"] - 1, 4)
     out["load_after"] = [round(x, 2) for x in os.getloadavg()]
     print(json.dumps(out))
 
