@@ -12,6 +12,7 @@ import logging
 import os
 import re
 import sys
+import threading
 
 import numpy as np
 
@@ -59,6 +60,17 @@ def _control_values(systems, names):
     return values
 
 
+def _max_abs(states, coords):
+    """(runs, len(coords)): the largest |value| of each listed state entry over the outputs. Run by
+    run: numpy's fancy index on the last axis of the whole (runs, outputs, states) array took 30 ms
+    of a 64-run batch, one run's 0.07 ms."""
+    result = np.zeros((states.shape[0], len(coords)))
+    if coords:
+        for i in range(states.shape[0]):
+            result[i] = np.nanmax(np.abs(states[i][:, coords]), axis=0)
+    return result
+
+
 def summarize(c, runs, drawn, out, systems):
     names = [n for p, v in drawn[0].items() for n, _ in flatten(p, v)]
     # The #1164 lesson: every dispersed value is read back from the batch model (the controller's
@@ -75,11 +87,13 @@ def summarize(c, runs, drawn, out, systems):
     applied[:, model] = model_values[:, [column[names[k]] for k in model]]
     if control:
         applied[:, [names.index(n) for n in control]] = _control_values(systems, control)
-    for i, (run, values) in enumerate(zip(runs, drawn)):
-        want = [v for p, x in values.items() for _, v in flatten(p, x)]
-        for n, a, w in zip(names, applied[i], want):
+    # The drawn values in the order of `names` (flatten's: each value's entries in C order).
+    want = np.array([np.concatenate([np.asarray(x, float).ravel() for x in values.values()] or [[]])
+                     for values in drawn]).reshape(applied.shape)
+    for i in np.flatnonzero((applied != want).any(axis=1))[:1]:
+        for n, a, w in zip(names, applied[i], want[i]):
             if a != w:
-                raise RuntimeError(f"runs[{run}]: {n}: drawn {w!r} but the model has {a!r}")
+                raise RuntimeError(f"runs[{runs[i]}]: {n}: drawn {float(w)!r} but the model has {a!r}")
     states, diags = out["states"], out["diagnostics"]
     coord_names = coordinate_paths(out["state_names"])
     coords = [out["state_names"].index(n) for n in coord_names]
@@ -94,8 +108,7 @@ def summarize(c, runs, drawn, out, systems):
             "coordinate": np.asarray([out["state_names"][k] for k in coords], object),
             "parameters": applied,
             "final_state": out["final_states"],
-            "max_abs_coordinate": np.nanmax(np.abs(states[:, :, coords]), axis=1) if coords else
-                                  np.zeros((len(runs), 0)),
+            "max_abs_coordinate": _max_abs(states, coords),
             "energy_drift": np.nanmax(np.abs(energy - energy[:, :1]), axis=1),
             "momentum_drift": np.nanmax(np.linalg.norm(h - h[:, :1, :], axis=2), axis=1),
             "failed_step": out["failed_step"],
@@ -297,28 +310,84 @@ def worker_document(c):
     return json.dumps(doc, sort_keys=True)
 
 
+# What the campaign's own LocalCluster leaves out of Dask's defaults: the periodic callbacks of the
+# scheduler and the nannies (in this process) and of the workers that serve a dashboard or catch a
+# blocked event loop (every 20 ms tick, 100 ms memory poll, 500 ms system monitor, 10 ms profile
+# samples): about a tenth of a core on two workers, taken from the runs (docs/benchmarks.md).
+_QUIET_CLUSTER = {"distributed.admin.tick.interval": "1s", "distributed.admin.system-monitor.interval": "10s",
+                  "distributed.worker.memory.monitor-interval": "1s", "distributed.worker.profile.enabled": False,
+                  "distributed.scheduler.work-stealing-interval": "1s"}
+
+
 def local_cluster(workers):
     """A LocalCluster of `workers` processes, one thread each, every socket on 127.0.0.1: Dask
     2022.12 binds the scheduler's HTTP server (even with the dashboard off) and each worker's to
-    every interface unless given an address."""
+    every interface unless given an address. Its monitoring callbacks are slowed (_QUIET_CLUSTER);
+    a scheduler the user gives keeps its own settings."""
+    import dask
     from distributed import LocalCluster
-    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                        dashboard_address=None,
-                        scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
-                        worker_dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
+    with dask.config.set(_QUIET_CLUSTER):  # read when the scheduler, nannies and workers start
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                            dashboard_address=None,
+                            scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
+                            worker_dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
+
+
+class _ClusterStart:
+    """local_cluster(workers) started on a thread: its processes start (imports, handshakes) while
+    this one checks every run's scenario (Campaign.check_runs), instead of one after the other."""
+
+    def __init__(self, workers):
+        self.cluster, self._error = None, None
+        self._thread = threading.Thread(target=self._start, args=(workers,), name="backsub cluster start",
+                                        daemon=True)
+        self._thread.start()
+
+    def _start(self, workers):
+        try:
+            self.cluster = local_cluster(workers)
+        except BaseException as e:  # raised where the cluster is wanted
+            self._error = e
+
+    def get(self):
+        self._thread.join()
+        if self._error is not None:
+            raise self._error
+        return self.cluster
+
+    def close(self):
+        self._thread.join()
+        if self.cluster is not None:
+            self.cluster.close()
+
+
+def _complete(out, c):
+    """Whether `out` already holds every run of `c` (then no cluster is started ahead)."""
+    try:
+        m = read_manifest(out)
+    except (InputError, OSError):
+        return False
+    return m["campaign"] == c.digest and len({r for p in m["pieces"] for r in p["runs"]}) == c.runs
 
 
 def run_campaign(c, out, scheduler=None, workers=None, batch_size=None, progress=True):
     """Computes every run not yet in `out`; returns the combined results Dataset."""
-    c.check_runs()
-    store = Store(out, c)
+    start = None
+    if c.checks_runs() and scheduler is None and workers != 0 and not _complete(out, c):
+        start = _ClusterStart(workers or os.cpu_count() or 1)
     try:
-        return _run(c, store, out, scheduler, workers, batch_size, progress)
+        c.check_runs()
+        store = Store(out, c)
+        try:
+            return _run(c, store, out, scheduler, workers, batch_size, progress, start)
+        finally:
+            store.close()
     finally:
-        store.close()
+        if start is not None:
+            start.close()
 
 
-def _run(c, store, out, scheduler, workers, batch_size, progress):
+def _run(c, store, out, scheduler, workers, batch_size, progress, start=None):
     from tqdm import tqdm
     done = store.done()
     todo = [r for r in range(c.runs) if r not in done]
@@ -335,9 +404,11 @@ def _run(c, store, out, scheduler, workers, batch_size, progress):
     elif batches:
         from distributed import Client, as_completed
         cluster = None
-        if scheduler is None:
-            cluster = local_cluster(workers or os.cpu_count() or 1)
-        client = Client(scheduler or cluster)
+        if start is not None:
+            client_of = start.get()  # closed by run_campaign
+        elif scheduler is None:
+            cluster = client_of = local_cluster(workers or os.cpu_count() or 1)
+        client = Client(scheduler or client_of)
         try:
             futures = [client.submit(compute_batch, doc, runs, pure=False) for runs in batches]
             for future in as_completed(futures):
