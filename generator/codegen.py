@@ -15,9 +15,9 @@ from pathlib import Path
 import jinja2
 import sympy as sp
 
-from generator import kane, spec
+from generator import kane, manifest, spec
 from generator.constants import ConstantPool
-from generator.model import SCALAR, VECTOR3, Model
+from generator.model import ROLES, RULES, SCALAR, VECTOR3, Model
 from generator.printer import MATH_FUNCTIONS, ScalarPrinter
 
 log = logging.getLogger("generator")
@@ -184,15 +184,16 @@ def environment() -> jinja2.Environment:
 def generate(models: list[tuple[str, Model]] | None = None, only: set[str] | None = None) -> dict[str, str]:
     """Pure function: (source, model) pairs -> {path relative to generated/: file text}. With
     `only` (type names), just those types' headers besides the shared ones (common.h, registry.h,
-    which need every model's declaration but no derivation): one new or edited type regenerates in
-    seconds, the same text as a whole run."""
+    manifest.json, which need every model's declaration but no derivation): one new or edited type
+    regenerates in seconds, the same text as a whole run. A field without units is refused before
+    anything is derived (generator/manifest.py)."""
     models = load_models() if models is None else models
     if only is not None:
         unknown = sorted(set(only) - {m.type_name for _, m in models})
         if unknown:
             raise ValueError(f"no model declares the type(s) {', '.join(unknown)}")
     env = environment()
-    files = {}
+    files = {manifest.PATH: manifest.render(models, HEADER_DIR, class_name)}
     for source, model in models:
         if only is not None and model.type_name not in only:
             continue
@@ -208,7 +209,8 @@ def generate(models: list[tuple[str, Model]] | None = None, only: set[str] | Non
     hub = [m for _, m in models if m.is_hub]
     if len(hub) != 1:
         raise ValueError(f"exactly one hub model is required, found {len(hub)}")
-    files[f"{HEADER_DIR}/common.h"] = env.get_template("common.h.j2").render(math_functions=MATH_FUNCTIONS)
+    files[f"{HEADER_DIR}/common.h"] = env.get_template("common.h.j2").render(
+        math_functions=MATH_FUNCTIONS, rules=RULES, roles=ROLES)
     files[f"{HEADER_DIR}/registry.h"] = env.get_template("registry.h.j2").render(
         hub=hub[0], effectors=[m for _, m in models if not m.is_hub])
     return dict(sorted(files.items()))

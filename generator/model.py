@@ -5,18 +5,89 @@ of motion. Everything is expressed in hub (B) components. The Kane engine derive
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 import sympy as sp
 
 SCALAR, VECTOR3, MATRIX3 = "scalar", "vector3", "matrix3"
-# Validation rules understood by the runtime's scenario loader (see ParamRule in common.h).
-ANY, POSITIVE, NONNEGATIVE, UNIT_VECTOR, ROTATION, INERTIA = (
-    "kAny", "kPositive", "kNonNegative", "kUnitVector", "kRotation", "kInertia")
-# What a parameter does to the energy (ParamRole in common.h): a damper only removes energy, an
-# actuator (motor) puts work in. Every parameter of a nonconservative force must have one, so that
-# generic tests can switch them off to check conservation.
-NO_ROLE, DAMPER, ACTUATOR = "kNone", "kDamper", "kActuator"
+
+
+@dataclass(frozen=True)
+class Term:
+    """One word of a vocabulary the runtime shares: `name` is the C++ enumerator (what model files
+    pass, rendered into common.h's enum), `label` how the Python registry words it (its
+    effector_types() "rule" and "role"), `doc` the enumerator's comment in common.h."""
+    name: str
+    label: str
+    doc: str
+
+
+# Validation rules understood by the runtime's scenario loader (ParamRule in common.h, rendered
+# from this table).
+RULES = (
+    Term("kAny", "any finite value", "any finite value"),
+    Term("kPositive", "> 0", "> 0"),
+    Term("kNonNegative", ">= 0", ">= 0"),
+    Term("kUnitVector", "unit vector", "|v| = 1 within 1e-9"),
+    Term("kRotation", "rotation matrix", "orthonormal with determinant +1 within 1e-9"),
+    Term("kInertia", "inertia matrix",
+         "symmetric positive-definite, triangle inequality on principal moments"),
+)
+ANY, POSITIVE, NONNEGATIVE, UNIT_VECTOR, ROTATION, INERTIA = (t.name for t in RULES)
+# What a parameter does to the energy (ParamRole in common.h, rendered from this table): a damper
+# only removes energy, an actuator (motor) puts work in. Every parameter of a nonconservative
+# force must have one, so that generic tests can switch them off to check conservation.
+ROLES = (
+    Term("kNone", "", "no load of its own to switch off"),
+    Term("kDamper", "damper", "only removes energy"),
+    Term("kActuator", "actuator", "puts work in (a motor)"),
+)
+NO_ROLE, DAMPER, ACTUATOR = (t.name for t in ROLES)
+
+# Units. Every parameter and coordinate has them, and the generator refuses a model where one has
+# none (generated/manifest.json carries them to the tools and to Python). A doc string states them
+# as its last clause, ", <units>", before any note that follows a "; " or " (":
+#     "panel mass, kg"    "wheel angle about w3 relative to the gimbal, rad (its rate is ...)"
+# with <units> one of UNITS (extend it for a new unit). A rule may imply them instead: an inertia
+# is in kg m^2, a rotation matrix or unit vector is dimensionless ("1"); a doc that states them
+# too must agree. Where neither says, pass `units=` (and keep them out of the doc).
+DIMENSIONLESS = "1"
+UNITS = (DIMENSIONLESS, "kg", "m", "kg m^2", "N", "N m", "N/m", "N s/m", "N m/rad", "N m s/rad",
+         "rad", "m/s", "rad/s")
+RULE_UNITS = {UNIT_VECTOR: DIMENSIONLESS, ROTATION: DIMENSIONLESS, INERTIA: "kg m^2"}
+_STATED_UNITS = re.compile(
+    r", (?P<units>" + "|".join(re.escape(u) for u in sorted(UNITS, key=len, reverse=True)) +
+    r")(?=$|; | \()")
+
+
+def stated_units(doc: str) -> tuple[str, str | None]:
+    """(meaning, units) of a doc string: the ", <units>" clause taken out, or (doc, None) when
+    it states none. Two such clauses are refused (which would be meant?)."""
+    found = list(_STATED_UNITS.finditer(doc))
+    if len(found) > 1:
+        raise ValueError(f"'{doc}' states units twice ({', '.join(m['units'] for m in found)})")
+    if not found:
+        return doc, None
+    return doc[:found[0].start()] + doc[found[0].end():], found[0]["units"]
+
+
+def _resolve_units(what: str, doc: str, rule: str | None, declared: str | None) -> str | None:
+    """The units of a field by the convention above, or None when nothing determines them;
+    raises on a contradiction."""
+    stated = stated_units(doc)[1]
+    if declared is not None:
+        if declared not in UNITS:
+            raise ValueError(f"{what}: units '{declared}' are not in generator.model.UNITS "
+                             f"({', '.join(UNITS)}): add them there if they are right")
+        if stated is not None:
+            raise ValueError(f"{what}: units given twice (units='{declared}' and the doc's "
+                             f"', {stated}'): state them once")
+    given = declared if declared is not None else stated
+    implied = RULE_UNITS.get(rule)
+    if given is not None and implied is not None and given != implied:
+        raise ValueError(f"{what}: units '{given}' contradict rule {rule}, which implies '{implied}'")
+    return given if given is not None else implied
 
 
 @dataclass
@@ -27,6 +98,17 @@ class Param:
     doc: str
     value: object  # sympy Symbol, 3x1 or 3x3 Matrix of Symbols
     role: str = NO_ROLE
+    declared_units: str | None = None  # `units=`, for a doc that cannot state them
+
+    @property
+    def units(self) -> str | None:
+        """Units by the convention above (UNITS); None when nothing determines them."""
+        return _resolve_units(f"parameter {self.name}", self.doc, self.rule, self.declared_units)
+
+    @property
+    def meaning(self) -> str:
+        """The doc string without its units clause."""
+        return stated_units(self.doc)[0]
 
 
 @dataclass
@@ -35,6 +117,15 @@ class Coordinate:
     q: sp.Symbol      # the coordinate
     u: sp.Symbol      # its rate (generalized speed)
     doc: str
+    declared_units: str | None = None
+
+    @property
+    def units(self) -> str | None:
+        return _resolve_units(f"coordinate {self.name}", self.doc, None, self.declared_units)
+
+    @property
+    def meaning(self) -> str:
+        return stated_units(self.doc)[0]
 
 
 @dataclass
@@ -129,32 +220,51 @@ class Model:
         self.torques: list[Torque] = []
 
     # --- parameters -------------------------------------------------------------------------
-    def _add(self, name, shape, rule, doc, value, role=NO_ROLE):
+    def _add(self, name, shape, rule, doc, value, role=NO_ROLE, units=None):
         if any(p.name == name for p in self.params):
             raise ValueError(f"{self.type_name}: parameter {name} declared twice")
-        self.params.append(Param(name, shape, rule, doc, value, role))
+        if rule not in {t.name for t in RULES} or role not in {t.name for t in ROLES}:
+            raise ValueError(f"{self.type_name}: parameter {name}: unknown rule {rule} or role {role}")
+        param = Param(name, shape, rule, doc, value, role, units)
+        try:
+            param.units  # a contradiction is refused here; missing units by missing_units()
+        except ValueError as e:
+            raise ValueError(f"{self.type_name}: {e}") from None
+        self.params.append(param)
         return value
 
-    def scalar(self, name: str, rule: str = ANY, doc: str = "", role: str = NO_ROLE):
-        return self._add(name, SCALAR, rule, doc, sp.Symbol(f"p_{name}"), role)
+    def scalar(self, name: str, rule: str = ANY, doc: str = "", role: str = NO_ROLE,
+               units: str | None = None):
+        return self._add(name, SCALAR, rule, doc, sp.Symbol(f"p_{name}"), role, units)
 
-    def vector3(self, name: str, rule: str = ANY, doc: str = ""):
+    def vector3(self, name: str, rule: str = ANY, doc: str = "", units: str | None = None):
         return self._add(name, VECTOR3, rule, doc,
-                         sp.Matrix([sp.Symbol(f"p_{name}_{i}") for i in range(3)]))
+                         sp.Matrix([sp.Symbol(f"p_{name}_{i}") for i in range(3)]), units=units)
 
-    def matrix3(self, name: str, rule: str = ANY, doc: str = ""):
+    def matrix3(self, name: str, rule: str = ANY, doc: str = "", units: str | None = None):
         symmetric = rule == INERTIA
         def entry(i, j):
             if symmetric and j < i:
                 i, j = j, i
             return sp.Symbol(f"p_{name}_{i}{j}")
-        return self._add(name, MATRIX3, rule, doc, sp.Matrix(3, 3, lambda i, j: entry(i, j)))
+        return self._add(name, MATRIX3, rule, doc, sp.Matrix(3, 3, lambda i, j: entry(i, j)),
+                         units=units)
 
     # --- coordinates and bodies ---------------------------------------------------------------
-    def coordinate(self, name: str, doc: str = "") -> Coordinate:
-        c = Coordinate(name, sp.Symbol(f"q_{name}"), sp.Symbol(f"u_{name}"), doc)
+    def coordinate(self, name: str, doc: str = "", units: str | None = None) -> Coordinate:
+        c = Coordinate(name, sp.Symbol(f"q_{name}"), sp.Symbol(f"u_{name}"), doc, units)
+        try:
+            c.units
+        except ValueError as e:
+            raise ValueError(f"{self.type_name}: {e}") from None
         self.coordinates.append(c)
         return c
+
+    def missing_units(self) -> list[str]:
+        """The parameters and coordinates whose units nothing determines (the generator refuses
+        a model with any)."""
+        return ([f"parameter {p.name}" for p in self.params if p.units is None] +
+                [f"coordinate {c.name}" for c in self.coordinates if c.units is None])
 
     def hub_frame(self) -> Frame:
         return Frame(sp.eye(3), sp.zeros(3, 1), self)

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
+HAND_WRITTEN = {"CMakeLists.txt", "README.md"}  # in generated/, not the generator's
 DIGEST = ("import hashlib, generator; files = generator.generate(); "
           "print(hashlib.sha256(repr(sorted(files.items())).encode()).hexdigest())")
 
@@ -35,12 +36,15 @@ def test_drift_check_reports_a_diff(tmp_path):
 
 
 def test_regenerating_into_a_temporary_folder_reproduces_generated(tmp_path):
+    """Every file the generator writes (the headers and manifest.json) is the committed one, and
+    generated/ holds nothing else but its hand-written CMakeLists.txt and README.md."""
     subprocess.run([sys.executable, "-m", "generator", "--quiet", "--out", str(tmp_path)],
                    cwd=ROOT, check=True)
-    committed = ROOT / "generated" / "include"
-    fresh = {p.relative_to(tmp_path / "include"): p.read_bytes()
-             for p in (tmp_path / "include").rglob("*") if p.is_file()}
-    ours = {p.relative_to(committed): p.read_bytes() for p in committed.rglob("*") if p.is_file()}
+    committed = ROOT / "generated"
+    fresh = {p.relative_to(tmp_path): p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
+    ours = {p.relative_to(committed): p.read_bytes() for p in committed.rglob("*")
+            if p.is_file() and str(p.relative_to(committed)) not in HAND_WRITTEN}
+    assert Path("manifest.json") in fresh
     assert sorted(fresh) == sorted(ours)
     stale = [str(k) for k in fresh if fresh[k] != ours[k]]
     assert not stale, f"{stale} differ: regenerate with /usr/bin/python3 -m generator --out generated"

@@ -27,6 +27,8 @@ def test_one_type_alone_reproduces_its_header_and_touches_nothing_else(tmp_path)
     committed = ROOT / "generated" / HEADERS
     assert target.read_text() == (committed / "linear_spring_mass_damper.h").read_text()
     assert (tmp_path / HEADERS / "registry.h").read_text() == (committed / "registry.h").read_text()
+    # the manifest needs every model's declaration, no derivation: written whole by any run
+    assert (tmp_path / "manifest.json").read_text() == (ROOT / "generated" / "manifest.json").read_text()
     assert other.read_text().endswith("// edited by hand\n")
     check = _generator("--check", "--only", "linear_spring_mass_damper", "--out", str(ROOT / "generated"))
     assert check.returncode == 0 and "up to date" in check.stdout, check.stdout + check.stderr

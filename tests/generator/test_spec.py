@@ -19,9 +19,9 @@ ROOT = Path(__file__).resolve().parents[2]
 def slider():
     """A particle on a spring along b1: one coordinate, no use of v_BN_B in its Kane terms."""
     m = Model("test_slider", "test_sliders", "A particle on a spring along b1.")
-    mass = m.scalar("mass", POSITIVE, "kg")
-    k = m.scalar("k", NONNEGATIVE, "N/m")
-    x = m.coordinate("x")
+    mass = m.scalar("mass", POSITIVE, "bead mass, kg")
+    k = m.scalar("k", NONNEGATIVE, "spring, N/m")
+    x = m.coordinate("x", "position along b1, m")
     m.particle("bead", mass, sp.Matrix([x.q, 0, 0]))
     m.add_potential(k * x.q**2 / 2)
     return m
