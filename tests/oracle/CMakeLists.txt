@@ -12,40 +12,25 @@ target_include_directories(oracle_dump PRIVATE "${PROJECT_SOURCE_DIR}/apps")
 target_link_libraries(oracle_dump PRIVATE backsub::backsub nlohmann_json::nlohmann_json)
 backsub_strict_warnings(oracle_dump)
 
-# The registered effector types, discovered at configure time from the generated headers: the
-# class names in registry.h's EffectorTypes list, mapped to each header's kTypeName.  The glob and
-# the header contents are configure dependencies, so regenerating generated/ with a new type adds
-# its test at the next build (or ctest after `cmake .`).
-set(_oracle_gen_dir "${PROJECT_SOURCE_DIR}/generated/include/backsub/generated")
-file(GLOB _oracle_headers CONFIGURE_DEPENDS "${_oracle_gen_dir}/*.h")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_oracle_headers})
-file(READ "${_oracle_gen_dir}/registry.h" _oracle_registry)
-if(NOT _oracle_registry MATCHES "using EffectorTypes = EffectorTypeList<([^>]*)>;")
-  message(FATAL_ERROR "tests/oracle: no `using EffectorTypes = EffectorTypeList<...>;` in "
-                      "${_oracle_gen_dir}/registry.h (template changed? update this parser)")
+# The registered effector types, read at configure time from the generator's manifest
+# (generated/manifest.json: "effectors", in registry.h's EffectorTypes order). It is a configure
+# dependency, so regenerating generated/ with a new type adds its test at the next build (or ctest
+# after `cmake .`).
+set(_oracle_manifest "${PROJECT_SOURCE_DIR}/generated/manifest.json")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_oracle_manifest}")
+file(READ "${_oracle_manifest}" _oracle_json)
+string(JSON _oracle_count ERROR_VARIABLE _oracle_error LENGTH "${_oracle_json}" effectors)
+if(_oracle_error)
+  message(FATAL_ERROR "tests/oracle: ${_oracle_manifest} has no \"effectors\" list "
+                      "(${_oracle_error}): regenerate generated/")
 endif()
-string(REGEX REPLACE "[ \t\r\n]" "" _oracle_classes "${CMAKE_MATCH_1}")
-string(REPLACE "," ";" _oracle_classes "${_oracle_classes}")
 set(BACKSUB_ORACLE_TYPES "")
-foreach(_header IN LISTS _oracle_headers)
-  file(STRINGS "${_header}" _lines REGEX "^struct [A-Za-z0-9_]+ {|kTypeName = \"")
-  set(_class "")
-  set(_type "")
-  foreach(_line IN LISTS _lines)
-    if(NOT _class AND _line MATCHES "^struct ([A-Za-z0-9_]+) {")
-      set(_class "${CMAKE_MATCH_1}")
-    elseif(NOT _type AND _line MATCHES "kTypeName = \"([A-Za-z0-9_]+)\"")
-      set(_type "${CMAKE_MATCH_1}")
-    endif()
-  endforeach()
-  if(_class AND _type AND _class IN_LIST _oracle_classes)
+if(_oracle_count GREATER 0)
+  math(EXPR _oracle_last "${_oracle_count} - 1")
+  foreach(_i RANGE ${_oracle_last})
+    string(JSON _type GET "${_oracle_json}" effectors ${_i} type_name)
     list(APPEND BACKSUB_ORACLE_TYPES "${_type}")
-    list(REMOVE_ITEM _oracle_classes "${_class}")
-  endif()
-endforeach()
-if(_oracle_classes)
-  message(FATAL_ERROR "tests/oracle: no generated header defines the registered type(s) "
-                      "${_oracle_classes} with a kTypeName")
+  endforeach()
 endif()
 list(SORT BACKSUB_ORACLE_TYPES)
 

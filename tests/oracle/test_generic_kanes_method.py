@@ -174,7 +174,8 @@ def test_oracle_dump_lists_types(dump_exe):
 
 def test_ctest_lists_every_type(dump_exe):
     """CMake discovered the types at configure time (BACKSUB_ORACLE_CTEST_TYPES); a stale
-    configuration, or a header layout its parser no longer understands, must not drop a type."""
+    configuration, or a manifest (generated/manifest.json) out of step with the compiled registry,
+    must not drop a type."""
     _global_check()
     configured = os.environ.get("BACKSUB_ORACLE_CTEST_TYPES")
     if configured is None:
