@@ -4,7 +4,7 @@ One JSON document, rendered from the model declarations alone (no derivation), s
 writes it as a whole run does: the rule, role and unit vocabularies (generator/model.py), then the
 hub and every effector type in generalized-speed order (registry.h's EffectorTypes), each with
 its names, doc, order, the model file it comes from, its header, and its parameters (name, shape,
-rule, role, meaning, units) and coordinates (name, meaning, units) as declared. CMake reads it
+rule, role, meaning, units) and coordinates (name, meaning, units, rate_units) as declared. CMake reads it
 (tests/oracle/CMakeLists.txt: the type list), and the Python package ships it beside _core
 (backsub.effector_types() joins its meanings and units to the compiled registry).
 
@@ -33,8 +33,8 @@ def _type(source: str, model: Model, header_dir: str, class_name: str) -> dict:
         "header": f"{header_dir}/{model.type_name}.h",
         "params": [{"name": p.name, "shape": SHAPES[p.shape], "rule": p.rule, "role": p.role,
                     "meaning": p.meaning, "units": p.units} for p in model.params],
-        "coordinates": [{"name": c.name, "meaning": c.meaning, "units": c.units}
-                        for c in model.coordinates],
+        "coordinates": [{"name": c.name, "meaning": c.meaning, "units": c.units,
+                         "rate_units": c.rate_units} for c in model.coordinates],
     }
 
 

@@ -124,6 +124,12 @@ class Coordinate:
         return _resolve_units(f"coordinate {self.name}", self.doc, None, self.declared_units)
 
     @property
+    def rate_units(self) -> str | None:
+        """Units of its rate (the generalized speed): units per second."""
+        units = self.units
+        return None if units is None else "1/s" if units == DIMENSIONLESS else f"{units}/s"
+
+    @property
     def meaning(self) -> str:
         return stated_units(self.doc)[0]
 

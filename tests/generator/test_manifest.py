@@ -70,7 +70,7 @@ def test_units_of_the_hinged_rigid_body(committed):
     assert params["I_Sc_S"]["units"] == "kg m^2"        # implied by the rule INERTIA
     assert params["dcm_HB"]["units"] == DIMENSIONLESS  # a rotation matrix
     assert hinged["coordinates"] == [{"name": "theta", "meaning": "rotation about h2 from the hinge frame",
-                                      "units": "rad"}]
+                                      "units": "rad", "rate_units": "rad/s"}]
 
 
 def test_vocabularies_are_model_py_and_common_h_renders_them(committed):
