@@ -38,7 +38,7 @@ class CMakeBuild(build_py):
         target = os.path.join(self.build_lib, "backsub")
         os.makedirs(target, exist_ok=True)
         for name in os.listdir(package):
-            if name.endswith((".py", ".pyi", ".so", ".typed")):
+            if name.endswith((".py", ".pyi", ".so", ".typed", ".json")):  # .json: manifest.json
                 shutil.copy2(os.path.join(package, name), target)
 
 

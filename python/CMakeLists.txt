@@ -23,10 +23,13 @@ set_target_properties(backsub_python PROPERTIES
 backsub_strict_warnings(backsub_python)
 backsub_shared_sanitizer_runtime(backsub_python)
 
-# The pure-Python sources and the PEP 561 marker (the package has types: the stub below), copied
-# (re-copied when they change) next to the extension.
+# The pure-Python sources, the PEP 561 marker (the package has types: the stub below) and the
+# generator's manifest of the effector types (their fields' meanings and units, which
+# effector_types() joins to _core's registry), copied (re-copied when they change) next to the
+# extension.
 file(GLOB BACKSUB_PYTHON_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/backsub/*.py")
-list(APPEND BACKSUB_PYTHON_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/backsub/py.typed")
+list(APPEND BACKSUB_PYTHON_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/backsub/py.typed"
+                                   "${PROJECT_SOURCE_DIR}/generated/manifest.json")
 set(BACKSUB_PYTHON_COPIES "")
 foreach(src IN LISTS BACKSUB_PYTHON_SOURCES)
   get_filename_component(name "${src}" NAME)

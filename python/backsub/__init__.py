@@ -13,15 +13,17 @@ back-substitution, on NumPy arrays.
     result.to_pandas(); result.plot("run.png")
 
 Parameter names are the scenario file's (docs/scenario-format.md, docs/effector-types.md); every type in
-effector_types() is available to add(). Bad input raises InputError (a ValueError) whose message
-names the field, as the command line's one line does.
+effector_types() is available to add(), which lists each field's shape, rule, meaning and units (as
+hub_fields() does the hub's). Bad input raises InputError (a ValueError) whose message names the
+field, as the command line's one line does.
 """
 
 from ._control import LinearStateFeedback, MrpPd, mrp_difference
-from ._core import InputError, diagnostic_names, effector_types, hub_fields, methods
+from ._core import InputError, diagnostic_names, methods
 from ._linear import LinearModel
 from ._result import Result
 from ._spacecraft import Spacecraft, from_dict, load
+from ._types import effector_types, hub_fields
 
 __all__ = ["__version__", "InputError", "LinearModel", "LinearStateFeedback", "MrpPd", "Result", "Spacecraft",
            "diagnostic_names", "effector_types", "from_dict", "hub_fields", "load", "methods", "mrp_difference"]

@@ -1,6 +1,7 @@
 """Writes backsub/__init__.pyi: the public API's signatures (read from the package by inspect) and
-one add() overload per registered effector type (read from _core's registry), so the stub is
-never edited by hand and follows a regeneration of the effector types."""
+one add() overload per registered effector type (read from the registry, backsub.effector_types(),
+each documented with its fields' units and meanings), so the stub is never edited by hand and
+follows a regeneration of the effector types."""
 
 import argparse
 import inspect
@@ -24,7 +25,10 @@ Array = npt.NDArray[np.float64]
 
 
 def _doc(obj, indent):
-    doc = inspect.getdoc(obj)
+    return _doc_text(inspect.getdoc(obj), indent)
+
+
+def _doc_text(doc, indent):
     if not doc:
         return ""
     body = doc.replace('"""', "'''").replace("\\", "\\\\")
@@ -34,10 +38,10 @@ def _doc(obj, indent):
     return f'{pad}"""{text.lstrip()}\n{pad}"""\n'
 
 
-def _def(name, params, returns, doc_obj, indent, decorator=None):
+def _def(name, params, returns, doc_obj, indent, decorator=None, doc_text=None):
     pad = " " * indent
     head = f"{pad}@{decorator}\n" if decorator else ""
-    doc = _doc(doc_obj, indent + 4) if doc_obj is not None else ""
+    doc = _doc(doc_obj, indent + 4) if doc_obj is not None else _doc_text(doc_text, indent + 4)
     return f"{head}{pad}def {name}({', '.join(params)}) -> {returns}:\n" + (doc or f"{pad}    ...\n")
 
 
@@ -86,19 +90,33 @@ def _field_params(params):
     return [f"{p['name']}: {PARAM_TYPES[tuple(p['shape'])]}" for p in params]
 
 
-def _add_overloads(core, indent):
+def _field_lines(params):
+    """One docstring line per parameter: name [units]: meaning (rule, role)."""
+    lines = []
+    for p in params:
+        notes = [p["rule"]] if p["rule"] != "any finite value" else []
+        notes += [p["role"]] if p["role"] else []
+        lines.append(f"{p['name']} [{p['units']}]: {p['meaning']}" + (f" ({', '.join(notes)})" if notes else ""))
+    return lines
+
+
+def _add_overloads(types, indent):
+    """One add() overload per type, its docstring the type's fields with units and meanings
+    (what an editor shows on hover)."""
     out = []
-    for t in core.effector_types():
+    for t in types:
         coords = [f"{c}{suffix}: float = ..." for c in t["coordinates"] for suffix in ("", "_dot")]
         params = ["self", f'type_name: Literal["{t["type_name"]}"]', "*"] + _field_params(t["params"]) + coords
-        out.append(_def("add", params, "int", None, indent, "overload"))
+        lines = [t["doc"], ""] + _field_lines(t["params"])
+        lines += [f"{c['name']} [{c['units']}], {c['name']}_dot [{c['rate_units']}]: {c['meaning']} "
+                  "(initial value and rate, default 0)" for c in t["coordinate_fields"]]
+        out.append(_def("add", params, "int", None, indent, "overload", "\n".join(lines)))
     return out
 
 
 def render():
     """The stub's text for the package as imported."""
     import backsub
-    from backsub import _core
     parts = [HEADER]
     for name in sorted(backsub.__all__):
         obj = getattr(backsub, name)
@@ -119,12 +137,14 @@ def render():
                 elif inspect.ismemberdescriptor(value):  # a __slots__ attribute
                     parts.append(f"    {member}: Any")
                 elif name == "Spacecraft" and member == "__init__":
-                    hub = _core.hub_fields()
+                    hub = backsub.hub_fields()
                     states = [f"{s}: Vector3 = ..." for s in hub["states"]]
                     parts.append(_def("__init__", ["self", "*"] + _field_params(hub["params"]) + states,
-                                      "None", None, 4))
+                                      "None", None, 4, doc_text="\n".join(
+                                          ["The hub's scenario fields; the initial states default to 0.", ""]
+                                          + _field_lines(hub["params"]))))
                 elif name == "Spacecraft" and member == "add":
-                    parts.extend(_add_overloads(_core, 4))
+                    parts.extend(_add_overloads(backsub.effector_types(), 4))
                 elif callable(value):
                     sig = inspect.signature(value)
                     parts.append(_def(member, _params(sig), _returns(sig), value, 4))

@@ -31,7 +31,8 @@ def test_pip_install_import_from_anywhere_and_uninstall(tmp_path):
     script = ("import backsub, json, sys\n"
               f"sc = backsub.load({DEFAULT!r})\n"
               "print(json.dumps({'file': backsub.__file__, 'version': backsub.__version__,\n"
-              "                  'xdot': sc.derivatives().tolist()}))\n")
+              "                  'xdot': sc.derivatives().tolist(),\n"
+              "                  'units': [p['units'] for p in backsub.hub_fields()['params']]}))\n")
     clean = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     got = json.loads(run(python, "-c", script, cwd=elsewhere, env=clean))
     site = run(python, "-c", "import sysconfig; print(sysconfig.get_path('platlib'))", env=clean).strip()
@@ -39,7 +40,8 @@ def test_pip_install_import_from_anywhere_and_uninstall(tmp_path):
     with open(os.path.join(SOURCE, "CMakeLists.txt")) as f:
         assert f"project(backsub VERSION {got['version']} " in f.read()
     installed = os.path.join(site, "backsub")
-    for name in ("py.typed", "__init__.pyi"):
+    assert got["units"] == ["kg", "m", "kg m^2"]  # manifest.json shipped beside _core
+    for name in ("py.typed", "__init__.pyi", "manifest.json"):
         assert os.path.exists(os.path.join(installed, name)), name
     assert glob.glob(os.path.join(installed, "_core*.so"))
     assert glob.glob(os.path.join(site, f"backsub-{got['version']}.dist-info"))

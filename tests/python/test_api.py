@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import subprocess
 
 import numpy as np
@@ -203,3 +204,75 @@ def test_linearize_gives_the_numbers_of_the_cli():
     assert list(lin.frame("B").columns) == lin.inputs and len(lin.modes_table()) == len(lin.modes)
     with pytest.raises(backsub.InputError, match="x: must have"):
         sc.linearize(np.zeros(3))
+
+
+def test_effector_types_carry_the_model_files_meanings_and_units():
+    types = {t["type_name"]: t for t in backsub.effector_types()}
+    hinged = types["hinged_rigid_body"]
+    params = {p["name"]: p for p in hinged["params"]}
+    assert params["k"]["units"] == "N m/rad" and params["k"]["meaning"] == "torsional spring"
+    assert (params["c"]["role"], params["c"]["units"]) == ("damper", "N m s/rad")
+    assert (params["mass"]["rule"], params["mass"]["units"]) == ("> 0", "kg")
+    assert params["I_Sc_S"]["units"] == "kg m^2" and params["dcm_HB"]["units"] == "1"
+    assert hinged["coordinates"] == ["theta"]
+    assert hinged["coordinate_fields"] == [{"name": "theta", "meaning": "rotation about h2 from the hinge frame",
+                                            "units": "rad", "rate_units": "rad/s"}]
+    assert hinged["doc"].startswith("Rigid panel hinged to the hub")
+    for t in types.values():
+        assert [c["name"] for c in t["coordinate_fields"]] == t["coordinates"]
+        for field in t["params"] + t["coordinate_fields"]:
+            assert field["units"] and field["meaning"], (t["type_name"], field["name"])
+    hub = {p["name"]: p for p in backsub.hub_fields()["params"]}
+    assert [hub[n]["units"] for n in ("mass", "r_BcB_B", "I_Bc_B")] == ["kg", "m", "kg m^2"]
+    assert backsub.hub_fields()["states"] == ["r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B"]
+
+
+def test_the_manifest_lists_the_compiled_registry():
+    """manifest.json (the generator's) and _core (the compiled headers') name the same types, in
+    the same order, with the same parameters (shape, rule, role) and coordinates; effector_types()
+    adds to _core's entries, changes none."""
+    from backsub import _core, _types
+    m = _types.manifest()
+    compiled = _core.effector_types()
+    assert [t["type_name"] for t in m["effectors"]] == [t["type_name"] for t in compiled]
+    for declared, ours, joined in zip(m["effectors"], compiled, backsub.effector_types()):
+        assert [p["name"] for p in declared["params"]] == [p["name"] for p in ours["params"]]
+        assert [c["name"] for c in declared["coordinates"]] == list(ours["coordinates"])
+        assert declared["list_name"] == ours["list_name"]
+        for mine, theirs in zip(joined["params"], ours["params"]):
+            assert {k: mine[k] for k in theirs} == theirs
+    assert [p["name"] for p in m["hub"]["params"]] == [p["name"] for p in _core.hub_fields()["params"]]
+
+
+def _edited_manifest(monkeypatch, edit):
+    from backsub import _types
+    m = _types.manifest()
+    edit(m)
+    monkeypatch.setattr(_types, "_manifest_text", lambda: json.dumps(m))
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda m: m["effectors"].pop(), "disagree: the types are"),
+    (lambda m: m["effectors"].reverse(), "disagree: the types are"),
+    (lambda m: m["effectors"][0]["params"].pop(), "parameters are"),
+    (lambda m: m["effectors"][0]["params"][0].update(name="heft"), "parameters are"),
+    (lambda m: m["effectors"][0]["params"][0].update(shape=[3]), "(shape, rule, role)"),
+    (lambda m: m["effectors"][0]["params"][0].update(rule="kAny"), "(shape, rule, role)"),
+    (lambda m: m["effectors"][0]["coordinates"].append({"name": "phi"}), "coordinates are"),
+    (lambda m: m["effectors"][0].update(list_name="panels"), "list is"),
+])
+def test_a_manifest_that_disagrees_with_the_module_is_refused(monkeypatch, edit, message):
+    _edited_manifest(monkeypatch, edit)
+    with pytest.raises(RuntimeError, match=re.escape(message)):
+        backsub.effector_types()
+
+
+def test_a_hub_manifest_that_disagrees_and_a_missing_manifest_are_refused(monkeypatch, tmp_path):
+    from backsub import _types
+    _edited_manifest(monkeypatch, lambda m: m["hub"]["params"].pop())
+    with pytest.raises(RuntimeError, match="the hub's parameters are"):
+        backsub.hub_fields()
+    monkeypatch.undo()
+    monkeypatch.setattr(_types, "MANIFEST", str(tmp_path / "manifest.json"))
+    with pytest.raises(RuntimeError, match="No such file"):
+        _types._manifest_text.__wrapped__()
