@@ -4,9 +4,9 @@ One JSON document, rendered from the model declarations alone (no derivation), s
 writes it as a whole run does: the rule, role and unit vocabularies (generator/model.py), then the
 hub and every effector type in generalized-speed order (registry.h's EffectorTypes), each with
 its names, doc, order, the model file it comes from, its header, and its parameters (name, shape,
-rule, role, meaning, units) and coordinates (name, meaning, units, rate_units) as declared. CMake reads it
-(tests/oracle/CMakeLists.txt: the type list), and the Python package ships it beside _core
-(backsub.effector_types() joins its meanings and units to the compiled registry).
+rule, role, meaning, units) and coordinates (name, meaning, units, rate_units) as declared. CMake
+reads it (tests/oracle/CMakeLists.txt: the type list), and the Python package ships it beside
+_core (backsub.effector_types() joins its meanings and units to the compiled registry).
 
 Units follow generator/model.py's convention; a field without them is refused here, so no model
 file reaches generated/ without them.
