@@ -1,7 +1,8 @@
 """Parameter tables of docs/effector-types.md, rendered from the model files.
 
-The meaning, unit, shape, loader rule and energy role of every parameter, and the meaning of every
-coordinate, are declared once, in generator/models/*.py (`doc` strings, rules and roles). This
+The meaning, units, shape, loader rule and energy role of every parameter, and the meaning and
+units of every coordinate, are declared once, in generator/models/*.py (`doc` strings, rules and
+roles; units by generator/model.py's convention, as generated/manifest.json has them). This
 module renders them as one Markdown table per effector type and writes each between markers in
 docs/effector-types.md:
 
@@ -52,14 +53,14 @@ def effector_models() -> dict:
 
 def table(model) -> str:
     """The Markdown of one type: its parameters, then its coordinates."""
-    lines = ["| field | shape | rule | role | meaning |", "| --- | --- | --- | --- | --- |"]
+    lines = ["| field | shape | rule | role | units | meaning |", "| --- | --- | --- | --- | --- | --- |"]
     for p in model.params:
         rule = RULES[p.rule]
         lines.append(f"| `{p.name}` | {SHAPES[p.shape]} | {_cell(rule)} | {ROLES.get(p.role, '')} "
-                     f"| {_cell(p.doc)} |")
-    lines += ["", "| coordinate | meaning |", "| --- | --- |"]
+                     f"| {_cell(p.units or '?')} | {_cell(p.meaning)} |")
+    lines += ["", "| coordinate | units | meaning |", "| --- | --- | --- |"]
     for c in model.coordinates:
-        lines.append(f"| `{c.name}` | {_cell(c.doc)} |")
+        lines.append(f"| `{c.name}` | {_cell(c.units or '?')} | {_cell(c.meaning)} |")
     return "\n".join(lines) + "\n"
 
 
