@@ -11,6 +11,7 @@ import numpy as np
 
 from . import _core
 from ._core import InputError
+from ._types import coordinate_units
 
 # kind -> (what it names: "input", "coordinate" or None, units; None: the subject's own units),
 # as the C++ rollout declares them.
@@ -86,7 +87,7 @@ class Metric:
                 raise InputError(f"{where}.coordinate: {'required' if name_ is None else f'{name_!r} is not an effector coordinate'} "
                                  f"(expected one of {', '.join(coordinates)})")
             self.request["coordinate"] = path
-            self.units = "rad or m (docs/effector-types.md)"  # the batch file's state_units of a coordinate
+            self.units = coordinate_units(path)  # the model file's, through manifest.json
         if self.kind == "settling_time":
             band = spec.get("band_deg")
             if not isinstance(band, (int, float)) or isinstance(band, bool) or not np.isfinite(band) or band <= 0:

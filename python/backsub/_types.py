@@ -103,3 +103,16 @@ def hub_fields() -> dict:
     hub = _core.hub_fields()
     return {"params": _params("the hub's", hub["params"], m["hub"]["params"], _labels(m)),
             "states": list(hub["states"])}
+
+
+def coordinate_units(path: str) -> str:
+    """The declared units of the effector coordinate at a scenario path
+    ("hinged_rigid_bodies[3].theta" -> "rad"); KeyError for a path that names none."""
+    list_name, _, rest = path.partition("[")
+    coordinate = rest.partition("].")[2]
+    for t in effector_types():
+        if t["list_name"] == list_name:
+            for f in t["coordinate_fields"]:
+                if f["name"] == coordinate:
+                    return f["units"]
+    raise KeyError(path)

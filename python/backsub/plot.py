@@ -43,7 +43,7 @@ def plot_columns(columns, path=None):
     """Draws the run described by {column name: values} (the CSV's names) and saves it to `path`."""
     import matplotlib.pyplot as plt
 
-    from ._core import effector_types
+    from ._types import effector_types
 
     t = columns["t"]
     # An effector coordinate is a column whose rate "<name>_dot" is a column too; one panel per
@@ -51,8 +51,7 @@ def plot_columns(columns, path=None):
     # speed is what reads), since a spin angle in the thousands of radians would flatten a panel's
     # deflection.
     coords = [n for n in columns if n + "_dot" in columns]
-    groups = [(t_["list_name"], [n for n in coords if n.startswith(t_["list_name"] + "_")])
-              for t_ in effector_types()]
+    groups = [(t_, [n for n in coords if n.startswith(t_["list_name"] + "_")]) for t_ in effector_types()]
     groups = [g for g in groups if g[1]]
     n_axes = 3 + 2 * len(groups)
     fig, axes = plt.subplots(n_axes, 1, figsize=(10, 3 * n_axes), sharex=True, constrained_layout=True)
@@ -62,12 +61,16 @@ def plot_columns(columns, path=None):
         ax.set(title=title, ylabel=ylabel)
         ax.legend(loc="upper right", fontsize="small")
         ax.grid(True, alpha=0.3)
-    for k, (list_name, names) in enumerate(groups):
-        for ax, suffix, what, units in ((axes[2 + 2 * k], "", "coordinates", "rad or m"),
-                                        (axes[3 + 2 * k], "_dot", "rates", "rad/s or m/s")):
+    for k, (type_, names) in enumerate(groups):
+        list_name = type_["list_name"]
+        # The type's declared units (the model file's, through manifest.json); a type whose
+        # coordinates mix angles and lengths names both.
+        fields = type_["coordinate_fields"]
+        for ax, suffix, what, key in ((axes[2 + 2 * k], "", "coordinates", "units"),
+                                      (axes[3 + 2 * k], "_dot", "rates", "rate_units")):
+            units = " or ".join(dict.fromkeys(f[key] for f in fields))
             for name in names:
                 ax.plot(t, columns[name + suffix], label=_coordinate_label(name, list_name) + suffix, linewidth=1)
-            # Angles or lengths by coordinate: docs/effector-types.md gives each one's meaning.
             ax.set(title=f"{list_name} {what} ({len(names)})", ylabel=f"{what}, {units}")
             if len(names) <= 12:
                 ax.legend(loc="upper right", fontsize="x-small", ncol=2)

@@ -220,6 +220,7 @@ def test_a_coordinate_by_state_name_and_a_metric_in_the_plots():
     c = Campaign(slew_doc(metrics={"p": {"kind": "peak_deflection", "coordinate": "hinged_rigid_bodies_0_theta"}},
                           plots={"histograms": ["p", "energy_drift"]}), "c.json")
     assert c.metric_requests() == [{"kind": "peak_deflection", "coordinate": "hinged_rigid_bodies[0].theta"}]
+    assert c.metrics["p"].attrs()["units"] == "rad"  # the panel angle's declared units (model file)
     with pytest.raises(InputError, match=r"c.json: plots.histograms: 'q' is not a summary"):
         Campaign(slew_doc(plots={"histograms": ["q"]}), "c.json")
 

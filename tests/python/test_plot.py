@@ -43,7 +43,9 @@ def test_result_plot_draws_hub_effector_and_drift_axes(tmp_path):
         "linear_spring_mass_dampers coordinates (10)", "linear_spring_mass_dampers rates (10)"]
     # Every axis says what it shows and in which units; legends use the scenario's names.
     assert [ax.get_ylabel() for ax in (hub, rates, effectors[0], effectors[1], drift)] == [
-        "sigma_BN, 1", "omega_BN_B, rad/s", "coordinates, rad or m", "rates, rad/s or m/s", "relative drift, 1"]
+        "sigma_BN, 1", "omega_BN_B, rad/s", "coordinates, rad", "rates, rad/s", "relative drift, 1"]
+    # Each type's panels carry its own coordinates' declared units (the slosh masses translate).
+    assert [ax.get_ylabel() for ax in effectors[2:]] == ["coordinates, m", "rates, m/s"]
     assert [line.get_label() for line in effectors[0].lines][:2] == ["hinged_rigid_bodies[0].theta",
                                                                    "hinged_rigid_bodies[1].theta"]
     assert effectors[3].lines[0].get_label() == "linear_spring_mass_dampers[0].rho_dot"
