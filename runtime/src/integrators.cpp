@@ -104,8 +104,7 @@ void rk4StepWithWork(Evaluator& f, double h, Eigen::VectorXd* x, RK4Workspace* w
         ++stage;
       },
       h, x, &ws->k1, &ws->k2, &ws->k3, &ws->k4, &ws->tmp);
-  work->add(h / 6 * (input[0] + 2 * input[1] + 2 * input[2] + input[3]),
-            h / 6 * (damper[0] + 2 * damper[1] + 2 * damper[2] + damper[3]));
+  work->addRk4Step(h, input, damper);
   switchMrpShadowSet(x);
 }
 

@@ -120,10 +120,10 @@ double MetricAccumulator::pointingError(double t, const double* x, std::size_t s
 void MetricAccumulator::start(const double* x, std::size_t stride) {
   std::fill(values_.begin(), values_.end(), 0.0);
   if (energy_) {
-    if (!scratch_) scratch_ = std::make_unique<Energy>(*model_);
+    scratch_ = std::make_unique<Energy>(*model_);  // its works start at 0
     gather(x, stride, &scratch_->x);
     energy0_ = diagnostics(*model_, scratch_->x).totalEnergy;
-    inputWork_ = damperWork_ = residual_ = 0;
+    residual_ = 0;
   }
   observe(0.0, x, stride);
 }
@@ -176,12 +176,11 @@ void MetricAccumulator::step(double t, double h, const double* x, const double* 
     values_[k] = r.kind == MetricKind::kPeakInput ? std::max(values_[k], std::abs(held)) : values_[k] + held * held * h;
   }
   if (energy_) {  // the works as the single run's integrator adds them (integrators.cpp, rk4StepWithWork)
-    const auto weighted = [h](const std::array<double, 4>& p) { return h / 6 * (p[0] + 2 * p[1] + 2 * p[2] + p[3]); };
-    inputWork_ += weighted(inputPower_);
-    damperWork_ += weighted(damperPower_);
+    InputWork& work = scratch_->work;
+    work.addRk4Step(h, inputPower_, damperPower_);
     gather(x, stride, &scratch_->x);
     const double energy = diagnostics(*model_, scratch_->x).totalEnergy;
-    const double r = std::abs(energy - energy0_ - inputWork_ - damperWork_);
+    const double r = std::abs(energy - energy0_ - work.work() - work.damperWork());
     if (std::isnan(r) || r > residual_) residual_ = r;  // NaN (an energy that overflowed) sticks
   }
   observe(t, x, stride);

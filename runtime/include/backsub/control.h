@@ -114,6 +114,11 @@ class InputWork {
     inputWork_ += input;
     damperWork_ += damper;
   }
+  // One RK4 step of size h: the powers at its four stages, added with RK4's weights.
+  void addRk4Step(double h, const std::array<double, 4>& input, const std::array<double, 4>& damper) {
+    const auto weighted = [h](const std::array<double, 4>& p) { return h / 6 * (p[0] + 2 * p[1] + 2 * p[2] + p[3]); };
+    add(weighted(input), weighted(damper));
+  }
   double work() const { return inputWork_; }
   double damperWork() const { return damperWork_; }
 

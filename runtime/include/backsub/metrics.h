@@ -94,12 +94,12 @@ class MetricAccumulator {
   Eigen::Vector3d fixedReference_ = Eigen::Vector3d::Zero();
   std::vector<double> values_;  // running value per request (peaks, sums of squares, ...)
   double lastError_ = 0, lastTime_ = 0;  // the previous step's pointing error and time (settling)
-  // The energy balance: E(0), the works so far, the largest residual, the stages' powers.
+  // The energy balance: E(0) and the largest residual (the works are scratch_'s InputWork), the stages' powers.
   const Model* model_ = nullptr;
   bool energy_ = false;
   struct Energy;
   std::unique_ptr<Energy> scratch_;
-  double energy0_ = 0, inputWork_ = 0, damperWork_ = 0, residual_ = 0;
+  double energy0_ = 0, residual_ = 0;
   std::array<double, 4> inputPower_{}, damperPower_{};
 };
 
