@@ -17,7 +17,7 @@ for s in *.json; do
     "$cli" derivatives "$s" --method "$m" >"$out/$n.derivatives.$m.json"
   done
   "$cli" simulate "$s" --out "$out/$n.csv" --final "$out/$n.final.json" --json |
-    "$py" -c 'import json,sys; d=json.load(sys.stdin); [d.pop(k, None) for k in list(d) if k.endswith("time_s") or "wall" in k]; print(json.dumps(d, sort_keys=True))' \
+    "$py" -c 'import json,sys; d=json.load(sys.stdin); [d.pop(k, None) for k in list(d) if k.endswith("time_s") or "wall" in k or k == "outputs"]; print(json.dumps(d, sort_keys=True))' \
     >"$out/$n.summary.json"
   "$cli" linearize "$s" --json >"$out/$n.linearize.json" 2>/dev/null || echo "exit $?" >"$out/$n.linearize.json"
   "$cli" validate "$s" >"$out/$n.validate.txt" 2>&1 || true
