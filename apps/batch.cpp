@@ -117,21 +117,24 @@ void checkInstance(const Json& overrides, const Scenario& nominal, const Scenari
 int runBatch(const Options& o) {
   // 1. Every instance, built and validated, before the output file exists.
   const Input input = loadInput(o.scenarioPath);
-  if (input.scenario.simulation.integrator.kind != IntegratorSettings::Kind::kRK4) {
-    throw InputError(input.name + ": simulation.integrator: batch runs rk4 only");
+  BatchSettings settings;
+  settings.simulation = input.scenario.simulation;
+  std::size_t outputs = 0;  // the size is known before any instance exists: refused early
+  try {
+    outputs = batchOutputCount(settings.simulation);
+  } catch (const InputError& e) {
+    throw InputError(input.name + ": " + e.what());
   }
   refuseOverlappingFiles({{"--out", o.outPath}},
                          {{"the scenario", o.scenarioPath}, {"--overrides", o.overridesPath}});
-  BatchSettings settings = batchSettings(input.scenario.simulation);
   settings.threads = o.threads;
   if (!o.simd.empty()) {
     SimdTarget t;
     if (!parseSimdTargetName(o.simd, &t) || t == SimdTarget::kScalar) throw UsageError("--simd: must be sse2 or avx2, is '" + o.simd + "'");
     settings.simd = selectSimdTarget(t, "--simd");
   }
-  // The size is known before any instance exists: refuse what cannot fit at once.
+  // Refuse what cannot fit at once.
   const Model nominalModel = buildModel(input.scenario);
-  const std::size_t outputs = batchOutputCount(settings);
   const std::size_t limit = maxResultBytes();
   const auto checkMemory = [&](std::size_t instances) {
     checkBatchMemory(nominalModel, instances, outputs, true, limit, kMaxResultBytesVariable);

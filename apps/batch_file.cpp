@@ -161,9 +161,10 @@ std::string batchFileBytes(const BatchFileContents& c) {
   w.text(NC_GLOBAL, "integrator", "rk4");
   w.text(NC_GLOBAL, "simd", simdTargetName(c.stats.simd));
   w.number(NC_GLOBAL, "threads", c.stats.threads);
-  w.number(NC_GLOBAL, "dt", c.settings.dt);
-  w.number(NC_GLOBAL, "duration", c.settings.duration);
-  w.number(NC_GLOBAL, "output_every", c.settings.outputEvery);
+  const SimulationSettings& sim = c.settings.simulation;
+  w.number(NC_GLOBAL, "dt", sim.integrator.dt);
+  w.number(NC_GLOBAL, "duration", sim.duration);
+  w.number(NC_GLOBAL, "output_every", sim.outputEvery);
   for (const auto& [name, value] : c.attributes) w.text(NC_GLOBAL, name.c_str(), value);
   w.endDefinitions();
 
@@ -173,7 +174,7 @@ std::string batchFileBytes(const BatchFileContents& c) {
     index[i] = static_cast<long long>(i);
     failed[i] = (*c.failedStep)[i];
     if (failed[i] != 0) {
-      failureTime[i] = detail::rk4StepEndTime(failed[i], c.stats.steps, c.settings.dt, c.settings.duration);
+      failureTime[i] = detail::rk4StepEndTime(failed[i], c.stats.steps, sim.integrator.dt, sim.duration);
     }
   }
   w.put(vInstance, index.data());

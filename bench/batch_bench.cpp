@@ -76,9 +76,9 @@ std::vector<MetricRequest> sixMetrics() {
 void batched(benchmark::State& state, const BatchModel& (*instances)()) {
   const BatchModel& batch = instances();
   BatchSettings s;
-  s.dt = kDt;
-  s.duration = kDuration;
-  s.outputEvery = kOutputEvery;
+  s.simulation.integrator.dt = kDt;
+  s.simulation.duration = kDuration;
+  s.simulation.outputEvery = kOutputEvery;
   s.threads = static_cast<unsigned>(state.range(0));
   s.simd = state.range(1) ? SimdTarget::kAvx2 : SimdTarget::kSse2;
   if (state.range(2)) s.metrics = sixMetrics();

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import inspect
 import json
 import os
 from typing import Any, Optional, Sequence, Union
@@ -30,6 +31,24 @@ def _plain(value):
 
 def _types_by_name():
     return {t["type_name"]: t for t in _core.effector_types()}
+
+
+_SETTING_TYPES = {"number": "Optional[float]", "integer": "Optional[int]", "string": "Optional[str]"}
+
+
+def _simulation_keywords(func):
+    """simulate()'s settings keywords, their types and documentation: the simulation section's
+    fields as the C++ declares them (_core.simulation_fields()), so that they are spelt once."""
+    fields = _core.simulation_fields()
+    sig = inspect.signature(func)
+    own = [p for p in sig.parameters.values() if p.kind is not p.VAR_KEYWORD]
+    keywords = [inspect.Parameter(f["name"], inspect.Parameter.KEYWORD_ONLY, default=None,
+                                  annotation=_SETTING_TYPES[f["shape"]]) for f in fields]
+    func.__signature__ = sig.replace(parameters=own[:1] + keywords + own[1:])
+    lines = [f"{f['name']}{' [' + f['units'] + ']' if f['units'] else ''}: {f['doc']}"
+             + (f" ({f['rule']})" if f["rule"] and f["rule"] != "any finite value" else "") for f in fields]
+    func.__doc__ += "\n\nSettings (the scenario file's simulation section):\n" + "\n".join(lines)
+    return func
 
 
 class Spacecraft:
@@ -150,21 +169,22 @@ class Spacecraft:
         """Energy, momenta, mass and center of mass of state x, as a dict (N components)."""
         return self._system.diagnostics(self.initial_state() if x is None else x)
 
-    def simulate(self, duration: Optional[float] = None, dt: Optional[float] = None,
-                 output_every: Optional[int] = None, method: str = "backsub",
-                 integrator: Optional[str] = None, rel_tol: Optional[float] = None,
-                 abs_tol: Optional[float] = None, x0: Optional[Array] = None,
-                 controller: Any = None, control_period: Optional[float] = None) -> Result:
-        """Integrates from x0 (default: the initial state); settings left as None come from the
-        scenario's simulation section. The GIL is released while it runs; Ctrl-C stops it at the
-        next output and raises KeyboardInterrupt. Returns a Result.
+    @_simulation_keywords
+    def simulate(self, *, method: str = "backsub", x0: Optional[Array] = None, controller: Any = None,
+                 control_period: Optional[float] = None, **settings: Any) -> Result:
+        """Integrates from x0 (default: the initial state); the settings are the scenario file's
+        simulation fields (below), and those left as None come from the scenario's simulation
+        section. The GIL is released while it runs; Ctrl-C stops it at the next output and raises
+        KeyboardInterrupt. Returns a Result.
 
         controller: a callable (t, x) -> u returning the whole input vector (input_names; the GIL
         is taken for each call only), a built-in backsub.LinearStateFeedback or backsub.MrpPd
         (run without the GIL), or None for the scenario's control section (open loop without
         one). It is sampled every control_period seconds and its inputs held in between."""
-        history = self._system.simulate(duration, dt, output_every, method, integrator,
-                                        rel_tol, abs_tol, x0, controller, control_period)
+        unknown = sorted(set(settings) - {f["name"] for f in _core.simulation_fields()})
+        if unknown:
+            raise TypeError(f"simulate() got an unexpected keyword argument '{unknown[0]}'")
+        history = self._system.simulate(settings, method, x0, controller, control_period)
         return Result(history, self.state_names, self._system)
 
 

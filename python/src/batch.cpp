@@ -96,9 +96,6 @@ std::size_t maxResultBytes() {
   return resultByteLimit(std::getenv(kMaxResultBytesVariable));
 }
 
-std::size_t outputCount(const SimulationSettings& sim) {
-  return batchOutputCount(batchSettings(sim));
-}
 
 // The metrics requests of a list of dicts {"kind": name, "input": name, "coordinate": state name
 // or path, "band_deg": number}, checked against the first system's structure.
@@ -162,20 +159,20 @@ py::dict batchRollout(const std::vector<std::shared_ptr<System>>& systems, unsig
   }
   const SimulationSettings& sim = systems.front()->scenario.simulation;
   BatchModel batch;
-  checkBatchMemory(*systems.front()->model, systems.size(), outputCount(sim), histories, maxResultBytes(),
+  checkBatchMemory(*systems.front()->model, systems.size(), batchOutputCount(sim), histories, maxResultBytes(),
                    kMaxResultBytesVariable);
   for (std::size_t i = 0; i < systems.size(); ++i) {
     const System& s = *systems[i];
     const SimulationSettings& own = s.scenario.simulation;
-    if (own.integrator.kind != IntegratorSettings::Kind::kRK4) {
-      throw InputError("systems[" + std::to_string(i) + "].simulation.integrator: batch runs rk4 only");
-    }
-    if (own.integrator.dt != sim.integrator.dt || own.duration != sim.duration || own.outputEvery != sim.outputEvery) {
-      throw InputError("systems[" + std::to_string(i) + "].simulation: dt, duration and output_every must be those of systems[0]");
+    if (own.integrator.kind != sim.integrator.kind || own.integrator.dt != sim.integrator.dt ||
+        own.duration != sim.duration || own.outputEvery != sim.outputEvery) {
+      throw InputError("systems[" + std::to_string(i) +
+                       "].simulation: integrator, dt, duration and output_every must be those of systems[0]");
     }
     batch.add(*s.model, initialState(s.scenario, *s.model), s.scenario.control);  // InputError names instances[i]
   }
-  BatchSettings settings = batchSettings(sim);
+  BatchSettings settings;
+  settings.simulation = sim;
   settings.threads = threads;
   settings.metrics = metricRequests(metrics, batch.instance(0));
   if (simd) {
@@ -309,12 +306,12 @@ void bindBatch(py::module_& m) {
         "The metrics batch_rollout computes: {kind: (what it names: \"input\", \"coordinate\" or None, "
         "units or None for those of its input or coordinate)}.");
   m.def("check_batch_memory", [](const System& s, std::size_t instances, bool histories) {
-          checkBatchMemory(*s.model, instances, outputCount(s.scenario.simulation), histories, maxResultBytes(),
+          checkBatchMemory(*s.model, instances, batchOutputCount(s.scenario.simulation), histories, maxResultBytes(),
                            kMaxResultBytesVariable);
         }, py::arg("system"), py::arg("instances"), py::arg("histories") = true,
         "Raises InputError, with the figure, when a batch_rollout of `instances` Systems like `system` "
         "would take more memory than BACKSUB_MAX_RESULT_BYTES (default: half of the machine's).");
-  m.def("output_count", [](const System& s) { return outputCount(s.scenario.simulation); }, py::arg("system"),
+  m.def("output_count", [](const System& s) { return batchOutputCount(s.scenario.simulation); }, py::arg("system"),
         "How many outputs a batch_rollout of `system` keeps (its simulation settings).");
   m.def("check_json_file", [](const std::string& path) {
           const char* limit = std::getenv("BACKSUB_MAX_SCENARIO_BYTES");

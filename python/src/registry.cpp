@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include <backsub/diagnostics.h>
+#include <backsub/integrators.h>
 #include <backsub/model.h>
 
 namespace backsub::python {
@@ -99,6 +100,24 @@ void bindRegistry(py::module_& m) {
         return hub;
       },
       "The scenario file's hub section: params (as in effector_types()) and the state vectors.");
+  m.def(
+      "simulation_fields",
+      [] {
+        py::list out;
+        const SimulationSettings defaults;
+        visitSimulationFields(defaults, [&](const FieldSpec& spec, const auto&) {
+          py::dict f;
+          f["name"] = spec.name;
+          f["shape"] = fieldShapeName(spec.shape);
+          f["rule"] = spec.shape == FieldShape::kNumber ? ruleName(spec.rule) : "";
+          f["units"] = spec.units;
+          f["doc"] = spec.doc;
+          out.append(f);
+        });
+        return out;
+      },
+      "The scenario file's simulation section, field by field in file order: dicts with name, "
+      "shape (number, integer, string), rule, units and doc (what Spacecraft.simulate() takes).");
   m.def(
       "diagnostic_names",
       [] {

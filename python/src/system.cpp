@@ -18,6 +18,7 @@
 #include <backsub/limits.h>
 #include <backsub/linearize.h>
 #include <backsub/scenario.h>
+#include <backsub/detail/scenario_document.h>
 
 #include "core.h"
 #include "interrupt.h"
@@ -140,31 +141,40 @@ py::array view(py::object owner, std::vector<double>& data, std::vector<py::ssiz
   return a;
 }
 
-std::unique_ptr<History> simulate(const System& s, std::optional<double> duration,
-                                  std::optional<double> dt, std::optional<int> outputEvery,
-                                  const std::string& methodName, std::optional<std::string> integrator,
-                                  std::optional<double> relTol, std::optional<double> absTol,
+// A keyword argument as the JSON value a scenario file would hold.
+nlohmann::json jsonOf(py::handle value) {
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::isinstance<py::bool_>(value)) return value.cast<bool>();
+  if (!PyFloat_Check(value.ptr()) && PyIndex_Check(value.ptr())) return value.cast<long long>();  // int, numpy integers
+  return py::float_(py::reinterpret_borrow<py::object>(value)).cast<double>();  // TypeError for what is not a number
+}
+
+// The keyword settings (simulation field names; None: the scenario's) over the scenario's
+// simulation section, each read by the scenario file's own reader, so named and refused as in a
+// file ("simulation.integrator: unknown integrator ...").
+SimulationSettings simulationWith(const SimulationSettings& base, const py::dict& fields) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [key, value] : fields) {
+    if (!value.is_none()) j[key.cast<std::string>()] = jsonOf(value);
+  }
+  Scenario scratch;
+  scratch.simulation = base;
+  detail::readSectionFields(j, "simulation", &scratch);
+  return scratch.simulation;
+}
+
+std::unique_ptr<History> simulate(const System& s, const py::dict& fields, const std::string& methodName,
                                   std::optional<Array> x0, py::object controller,
                                   std::optional<double> controlPeriod) {
-  const SimulationSettings& sim = s.scenario.simulation;
-  IntegratorSettings settings = sim.integrator;
-  if (integrator && !parseIntegratorName(*integrator, &settings.kind)) {
-    throw InputError("integrator: unknown integrator '" + *integrator + "' (expected rk4 or rkf45)");
-  }
-  if (dt) settings.dt = *dt;
-  if (relTol) settings.relTol = *relTol;
-  if (absTol) settings.absTol = *absTol;
-  const double T = duration.value_or(sim.duration);
-  const int every = outputEvery.value_or(sim.outputEvery);
+  const SimulationSettings sim = simulationWith(s.scenario.simulation, fields);
+  const IntegratorSettings& settings = sim.integrator;
+  const double T = sim.duration;
+  const int every = sim.outputEvery;
   const Method method = methodFromName(methodName);
   Eigen::VectorXd x = x0 ? stateFrom(s, *x0) : initialState(s.scenario, *s.model);
 
   // The history's size is known before the run: refuse what cannot fit at once.
-  validateSimulationSettings(SimulationSettings{settings, T, every});
-  const long steps = stepCount(T, settings.dt);
-  const std::size_t outputs = settings.kind == IntegratorSettings::Kind::kRK4
-      ? 1 + static_cast<std::size_t>(steps / every) + (steps % every != 0 ? 1 : 0)
-      : static_cast<std::size_t>(steps) + 1;
+  const std::size_t outputs = outputCount(sim);
   const std::size_t perOutput =
       (1 + static_cast<std::size_t>(x.size() + s.model->inputs().size()) + kNumDiagnosticColumns) * sizeof(double);
   const std::size_t bytes = saturatingProduct(outputs, perOutput);
@@ -379,13 +389,10 @@ void bindSystem(py::module_& m) {
           "diagnostics", [](const System& s, const Array& x) {
             return diagnosticsDict(diagnostics(*s.model, stateFrom(s, x)));
           }, py::arg("x"), "Conserved quantities of state x (N components).")
-      .def("simulate", &simulate, py::arg("duration") = py::none(), py::arg("dt") = py::none(),
-           py::arg("output_every") = py::none(), py::arg("method") = "backsub",
-           py::arg("integrator") = py::none(), py::arg("rel_tol") = py::none(),
-           py::arg("abs_tol") = py::none(), py::arg("x0") = py::none(),
+      .def("simulate", &simulate, py::arg("settings") = py::dict(), py::arg("method") = "backsub", py::arg("x0") = py::none(),
            py::arg("controller") = py::none(), py::arg("control_period") = py::none(),
-           "Integrates from x0 (default: the initial state) with the GIL released; settings "
-           "default to the scenario's simulation section. controller: a callable (t, x) -> u "
+           "Integrates from x0 (default: the initial state) with the GIL released; settings: "
+           "simulation fields (simulation_fields()) over the scenario's simulation section. controller: a callable (t, x) -> u "
            "(the whole input vector; the GIL is taken for each call), backsub.LinearStateFeedback "
            "or backsub.MrpPd (no GIL; off the main thread none at all), or None for the scenario's control section; it is "
            "sampled every control_period s with a zero-order hold.");

@@ -66,7 +66,7 @@ class ArraySink : public detail::BatchSink {
         scratch_(workers, Eigen::VectorXd(static_cast<Eigen::Index>(shape.states))) {
     metrics_.reserve(model.size());
     for (std::size_t i = 0; i < model.size(); ++i) {
-      metrics_.emplace_back(settings.metrics, model.control(i), settings.duration, &model.instance(i));
+      metrics_.emplace_back(settings.metrics, model.control(i), settings.simulation.duration, &model.instance(i));
     }
   }
   // Some metric needs the loads' powers at the RK4 stages (the same requests for every instance).
@@ -133,13 +133,13 @@ class ArraySink : public detail::BatchSink {
 class InstanceControllers : public detail::BatchControl {
  public:
   InstanceControllers(const BatchModel& model, const BatchSettings& settings, unsigned workers, double* saturatedTime)
-      : duration_(settings.duration), saturated_(saturatedTime), inputs_(static_cast<std::size_t>(model.instance(0).inputs().size())),
+      : duration_(settings.simulation.duration), saturated_(saturatedTime), inputs_(static_cast<std::size_t>(model.instance(0).inputs().size())),
         scratch_(workers, Eigen::VectorXd(model.layout().size())) {
     for (std::size_t i = 0; i < model.size(); ++i) {
       const std::string where = "instances[" + std::to_string(i) + "]";
       try {
         controls_.push_back(makeControl(model.control(i), model.instance(i)));
-        perSample_.push_back(controls_.back().controller ? backsub::stepsPerSample(controls_.back().loop.period, settings.dt) : 0);
+        perSample_.push_back(controls_.back().controller ? backsub::stepsPerSample(controls_.back().loop.period, settings.simulation.integrator.dt) : 0);
       } catch (const InputError& e) {
         throw InputError(where + "." + e.what());  // "control.<field>: ..."
       }
@@ -216,43 +216,35 @@ const StateLayout& BatchModel::layout() const {
 }
 
 namespace {
-// The rules of integrate() for RK4; returns the step count.
-long checkedSteps(const BatchSettings& s) {
-  checkParamRule("simulation.dt", gen::ParamRule::kPositive, s.dt);
-  checkParamRule("simulation.duration", gen::ParamRule::kNonNegative, s.duration);
-  if (s.outputEvery < 1) throw InputError("simulation.output_every: must be >= 1");
-  return stepCount(s.duration, s.dt);
+// The rules of integrate() and the batch's one integrator; returns the step count.
+long checkedSteps(const SimulationSettings& s) {
+  validateSimulationSettings(s);
+  if (s.integrator.kind != IntegratorSettings::Kind::kRK4) throw InputError("simulation.integrator: batch runs rk4 only");
+  return stepCount(s.duration, s.integrator.dt);
 }
 }  // namespace
 
 std::vector<double> batchOutputTimes(const BatchSettings& settings) {
-  const long n = checkedSteps(settings);
+  const SimulationSettings& sim = settings.simulation;
+  const long n = checkedSteps(sim);
   std::vector<double> times{0.0};
   for (long i = 1; i <= n; ++i) {
-    if (i % settings.outputEvery == 0 || i == n) {
-      times.push_back(detail::rk4StepEndTime(i, n, settings.dt, settings.duration));
+    if (i % sim.outputEvery == 0 || i == n) {
+      times.push_back(detail::rk4StepEndTime(i, n, sim.integrator.dt, sim.duration));
     }
   }
   return times;
 }
 
-BatchSettings batchSettings(const SimulationSettings& simulation) {
-  BatchSettings s;
-  s.dt = simulation.integrator.dt;
-  s.duration = simulation.duration;
-  s.outputEvery = simulation.outputEvery;
-  return s;
-}
-
-std::size_t batchOutputCount(const BatchSettings& s) {
-  const long n = checkedSteps(s);
-  return 1 + static_cast<std::size_t>(n / s.outputEvery) + (n % s.outputEvery != 0 ? 1 : 0);
+std::size_t batchOutputCount(const SimulationSettings& simulation) {
+  checkedSteps(simulation);
+  return outputCount(simulation);
 }
 
 BatchShape batchShape(const BatchModel& model, const BatchSettings& s) {
   BatchShape shape;
   shape.instances = model.size();
-  shape.outputs = batchOutputCount(s);
+  shape.outputs = batchOutputCount(s.simulation);
   shape.states = model.size() ? static_cast<std::size_t>(model.layout().size()) : 0;
   shape.inputs = model.size() ? static_cast<std::size_t>(model.instance(0).inputs().size()) : 0;
   shape.metrics = s.metrics.size();
@@ -321,7 +313,7 @@ BatchStats batchRollout(const BatchModel& model, const BatchSettings& settings, 
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   stats.threads = static_cast<unsigned>(
       std::min<std::size_t>(settings.threads ? settings.threads : cores, groups));
-  stats.steps = stepCount(settings.duration, settings.dt);
+  stats.steps = stepCount(settings.simulation.duration, settings.simulation.integrator.dt);
 
   for (std::size_t k = 0; k < settings.metrics.size(); ++k) {
     checkMetricRequest(settings.metrics[k], model.layout(), static_cast<Eigen::Index>(shape.inputs),
@@ -336,9 +328,9 @@ BatchStats batchRollout(const BatchModel& model, const BatchSettings& settings, 
   detail::BatchJob job;
   job.model = &model;
   job.steps = stats.steps;
-  job.dt = settings.dt;
-  job.duration = settings.duration;
-  job.outputEvery = settings.outputEvery;
+  job.dt = settings.simulation.integrator.dt;
+  job.duration = settings.simulation.duration;
+  job.outputEvery = settings.simulation.outputEvery;
   job.stopRequested = settings.stopRequested;
   job.sink = &sink;
   job.control = controllers.any() ? &controllers : nullptr;

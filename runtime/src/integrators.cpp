@@ -220,6 +220,14 @@ void validateSimulationSettings(const SimulationSettings& settings) {
   stepCount(settings.duration, settings.integrator.dt);
 }
 
+std::size_t outputCount(const SimulationSettings& settings) {
+  validateSimulationSettings(settings);
+  const auto n = static_cast<std::size_t>(stepCount(settings.duration, settings.integrator.dt));
+  if (settings.integrator.kind == IntegratorSettings::Kind::kRKF45) return n + 1;
+  const auto every = static_cast<std::size_t>(settings.outputEvery);
+  return 1 + n / every + (n % every != 0 ? 1 : 0);
+}
+
 long stepCount(double duration, double dt) {
   // The comparison is false for NaN and infinity too, so only finite ratios reach the cast.
   const double ratio = duration / dt;

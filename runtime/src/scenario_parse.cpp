@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <istream>
+#include <stdexcept>
 
 #include <backsub/scenario.h>
 
@@ -330,6 +331,21 @@ Scenario detail::parseScenarioDocument(const json& doc, const std::string& sourc
   loadGainFile(&s, source);
   validateScenario(s);
   return s;
+}
+
+void detail::readSectionFields(const json& fields, const std::string& section, Scenario* s) {
+  bool known = false;
+  visitScenarioSections(*s, [&](const SectionSpec& spec, auto&& visit) {
+    if (section != spec.name) return;
+    known = true;
+    Fields sectionFields(fields, spec.name);
+    declareFields(sectionFields, visit);
+    sectionFields.rejectUnknown();
+    visit([&](const FieldSpec& field, auto& member, auto&...) {
+      if (const json* j = sectionFields.find(field.name)) read(*j, sectionFields.pathOf(field.name), member);
+    });
+  });
+  if (!known) throw std::invalid_argument("readSectionFields: no section '" + section + "'");
 }
 
 std::string readScenarioText(std::istream& in, const std::string& source, std::size_t maxBytes) {

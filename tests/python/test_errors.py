@@ -1,6 +1,7 @@
 """Bad input raises backsub.InputError (a ValueError) with exactly the CLI's one-line message."""
 
 import copy
+import inspect
 import json
 
 import numpy as np
@@ -68,10 +69,30 @@ def test_unknown_type_method_and_state_shape_name_the_argument():
         sc.derivatives(method="qr")
     with pytest.raises(backsub.InputError, match=rf"^x: must have shape \({sc.state_size},\), has \(3\)$"):
         sc.derivatives(np.zeros(3))
-    with pytest.raises(backsub.InputError, match=r"^integrator: unknown integrator 'euler'"):
+    with pytest.raises(backsub.InputError, match=r'^simulation\.integrator: unknown integrator "euler" \(expected'):
         sc.simulate(integrator="euler")
     with pytest.raises(backsub.InputError, match=r"^simulation.duration: must be >= 0, is -1$"):
         sc.simulate(duration=-1)
+
+
+def test_simulate_takes_the_simulation_sections_fields_as_a_file_does(tmp_path):
+    """The keywords are the file's fields, read and refused by the file's reader: the same
+    message as `backsub validate` of the file with that value."""
+    sc = backsub.load([p for p in SCENARIOS if p.endswith("one_panel.json")][0])
+    params = inspect.signature(sc.simulate).parameters
+    assert [n for n in params][:6] == ["integrator", "dt", "duration", "output_every", "rel_tol", "abs_tol"]
+    assert all(params[n].kind is inspect.Parameter.KEYWORD_ONLY for n in params)
+    assert "output_every: rk4: record every n-th step" in sc.simulate.__doc__
+    for field, value in [("dt", 0), ("output_every", 0), ("output_every", 2.5), ("rel_tol", -1), ("integrator", 4)]:
+        doc = sc.to_dict()
+        doc["simulation"][field] = value
+        with pytest.raises(backsub.InputError) as e:
+            sc.simulate(**{field: value})
+        assert str(e.value) == cli_error("validate", write_json(tmp_path / "bad.json", doc)), field
+    with pytest.raises(TypeError, match=r"unexpected keyword argument 'step'"):
+        sc.simulate(step=0.1)
+    r = sc.simulate(duration=np.float64(0.5), dt=0.01, output_every=np.int64(10))
+    assert r.t.tolist() == pytest.approx([0.0, 0.1, 0.2, 0.3, 0.4, 0.5], abs=1e-12)
 
 
 def test_missing_file_raises_the_cli_message(tmp_path):

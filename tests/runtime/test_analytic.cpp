@@ -71,6 +71,7 @@ TEST(TorqueFreeHub, PrincipalAxisSpinKeepsItsRate) {
   s.omega_BN_B = Vec3(0, 0.7, 0);  // the intermediate axis: unstable, so errors would grow
   Eigen::VectorXd x = sc.layout().pack(s);
   IntegratorSettings settings;
+  settings.dt = 0.001;
   integrate(sc, Method::kBackSubstitution, settings, 10.0, 1000, &x, nullptr);
   EXPECT_LT((x.segment<3>(StateLayout::kRate) - s.omega_BN_B).norm(), 1e-12);
 }

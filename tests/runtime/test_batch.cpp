@@ -58,9 +58,9 @@ BatchModel dispersed(std::size_t count, const Counts& counts) {
 
 BatchSettings settings100s() {
   BatchSettings s;
-  s.dt = 0.01;
-  s.duration = 100.0;
-  s.outputEvery = 250;
+  s.simulation.integrator.dt = 0.01;
+  s.simulation.duration = 100.0;
+  s.simulation.outputEvery = 250;
   return s;
 }
 
@@ -77,11 +77,11 @@ TEST(Batch, MatchesEachInstanceRunAloneOver100Seconds) {
   for (std::size_t i = 0; i < batch.size(); ++i) {
     EXPECT_EQ(r.failed[i], 0);
     IntegratorSettings rk4;
-    rk4.dt = s.dt;
+    rk4.dt = s.simulation.integrator.dt;
     Eigen::VectorXd x(static_cast<Eigen::Index>(r.shape.states));
     for (std::size_t j = 0; j < r.shape.states; ++j) x(static_cast<Eigen::Index>(j)) = batch.initialStates()[j][i];
     std::vector<double> states, diags;
-    integrate(batch.instance(i), Method::kBackSubstitution, rk4, s.duration, s.outputEvery, &x,
+    integrate(batch.instance(i), Method::kBackSubstitution, rk4, s.simulation.duration, s.simulation.outputEvery, &x,
               [&](double, const Eigen::VectorXd& xs) {
                 states.insert(states.end(), xs.data(), xs.data() + xs.size());
                 const auto d = diagnosticColumns(diagnostics(batch.instance(i), xs));
@@ -118,15 +118,15 @@ TEST(Batch, MatchesEachInstanceRunAloneOver100Seconds) {
 
 TEST(Batch, OutputTimesAreThoseOfIntegrate) {
   BatchSettings s;
-  s.dt = 0.3;
-  s.duration = 2.0;  // 7 steps, the last one shortened
-  s.outputEvery = 3;
+  s.simulation.integrator.dt = 0.3;
+  s.simulation.duration = 2.0;  // 7 steps, the last one shortened
+  s.simulation.outputEvery = 3;
   std::vector<double> expected;
   const Model m = plausibleSpacecraft({}, 1);
   Eigen::VectorXd x = plausibleState(m, 1);
   IntegratorSettings rk4;
-  rk4.dt = s.dt;
-  integrate(m, Method::kBackSubstitution, rk4, s.duration, s.outputEvery, &x,
+  rk4.dt = s.simulation.integrator.dt;
+  integrate(m, Method::kBackSubstitution, rk4, s.simulation.duration, s.simulation.outputEvery, &x,
             [&](double t, const Eigen::VectorXd&) { expected.push_back(t); return true; });
   EXPECT_EQ(batchOutputTimes(s), expected);
   BatchModel b;
@@ -139,8 +139,8 @@ TEST(Batch, EverySimdTargetAndThreadCountGivesTheSameBits) {
   if (!cpuSupports(SimdTarget::kAvx2)) GTEST_SKIP() << "this CPU has no AVX2";
   const BatchModel batch = dispersed(7, countsOfEach(1));
   BatchSettings s = settings100s();
-  s.duration = 5.0;
-  s.outputEvery = 50;
+  s.simulation.duration = 5.0;
+  s.simulation.outputEvery = 50;
   s.threads = 1;
   s.simd = SimdTarget::kSse2;
   const BatchRun sse2 = rollout(batch, s);
@@ -181,18 +181,18 @@ TEST(Batch, NonFiniteInstancesAreFlaggedAndFrozen) {
     if (i == stiff) stiffX0 = x0;
   }
   BatchSettings s;
-  s.dt = 0.05;
-  s.duration = 200.0;
-  s.outputEvery = 100;
+  s.simulation.integrator.dt = 0.05;
+  s.simulation.duration = 200.0;
+  s.simulation.outputEvery = 100;
   const BatchRun r = rollout(batch, s);
   const BatchRun others = rollout(withoutStiff, s);
 
   Eigen::VectorXd x = stiffX0;
   IntegratorSettings rk4;
-  rk4.dt = s.dt;
+  rk4.dt = s.simulation.integrator.dt;
   std::string message;
   try {
-    integrate(batch.instance(stiff), Method::kBackSubstitution, rk4, s.duration, s.outputEvery, &x, nullptr);
+    integrate(batch.instance(stiff), Method::kBackSubstitution, rk4, s.simulation.duration, s.simulation.outputEvery, &x, nullptr);
   } catch (const std::runtime_error& e) {
     message = e.what();
   }
@@ -201,7 +201,7 @@ TEST(Batch, NonFiniteInstancesAreFlaggedAndFrozen) {
   const double tFail = std::stod(m[1]);
   EXPECT_EQ(r.stats.failed, 1u);
   EXPECT_GT(r.failed[stiff], 1);
-  EXPECT_NEAR(static_cast<double>(r.failed[stiff]) * s.dt, tFail, 1e-9);
+  EXPECT_NEAR(static_cast<double>(r.failed[stiff]) * s.simulation.integrator.dt, tFail, 1e-9);
 
   const std::size_t n = r.shape.states, outs = r.shape.outputs;
   const std::size_t lastGood = static_cast<std::size_t>(r.failed[stiff] - 1) / 100;  // outputs before the failure
@@ -241,13 +241,16 @@ TEST(Batch, RefusesAnotherStructureAndBadSettings) {
   EXPECT_EQ(batch.size(), 1u);
 
   BatchSettings s;
-  s.duration = 1;
-  s.dt = 0;
+  s.simulation.duration = 1;
+  s.simulation.integrator.dt = 0;
   EXPECT_THROW(batchShape(batch, s), InputError);
-  s.dt = 0.1;
-  s.outputEvery = 0;
+  s.simulation.integrator.dt = 0.1;
+  s.simulation.outputEvery = 0;
   EXPECT_THROW(batchShape(batch, s), InputError);
-  s.outputEvery = 1;
+  s.simulation.outputEvery = 1;
+  s.simulation.integrator.kind = IntegratorSettings::Kind::kRKF45;  // the batch integrates with RK4 only
+  EXPECT_THROW(batchShape(batch, s), InputError);
+  s.simulation.integrator.kind = IntegratorSettings::Kind::kRK4;
   EXPECT_THROW(batchRollout(batch, s, {}), std::invalid_argument);  // no final-state array
   EXPECT_THROW(batchRollout(BatchModel(), s, {}), std::invalid_argument);
 }

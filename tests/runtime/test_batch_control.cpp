@@ -89,9 +89,9 @@ std::vector<Instance> mixedInstances() {
 
 BatchSettings settings(double duration) {
   BatchSettings s;
-  s.dt = 0.01;
-  s.duration = duration;
-  s.outputEvery = 20;
+  s.simulation.integrator.dt = 0.01;
+  s.simulation.duration = duration;
+  s.simulation.outputEvery = 20;
   return s;
 }
 
@@ -140,7 +140,7 @@ TEST(BatchControl, MixedClosedLoopInstancesMatchSingleClosedLoopRuns) {
   const BatchResult r = rollout(batchOf(instances), s);
   EXPECT_EQ(r.stats.controlled, 5u);
   IntegratorSettings rk4;
-  rk4.dt = s.dt;
+  rk4.dt = s.simulation.integrator.dt;
   int saturatedInstances = 0;
   for (std::size_t i = 0; i < instances.size(); ++i) {
     ASSERT_EQ(r.failed[i], 0) << "instance " << i;
@@ -155,10 +155,10 @@ TEST(BatchControl, MixedClosedLoopInstancesMatchSingleClosedLoopRuns) {
     const ScenarioControl control = makeControl(instances[i].control, instances[i].model);
     std::vector<double> saturated(r.shape.inputs, 0.0);
     if (control.controller) {
-      const IntegrationStats stats = integrate(f, rk4, s.duration, s.outputEvery, &x, output, control.loop);
+      const IntegrationStats stats = integrate(f, rk4, s.simulation.duration, s.simulation.outputEvery, &x, output, control.loop);
       if (!stats.saturatedTime.empty()) saturated = stats.saturatedTime;
     } else {
-      integrate(f, rk4, s.duration, s.outputEvery, &x, output);
+      integrate(f, rk4, s.simulation.duration, s.simulation.outputEvery, &x, output);
     }
     ASSERT_EQ(states.size(), r.shape.outputs * r.shape.states);
     ASSERT_EQ(inputs.size(), r.shape.outputs * r.shape.inputs);

@@ -91,9 +91,9 @@ TEST(BatchMetrics, OverdampedSlewMatchesItsEigenvalues) {
   BatchModel batch;
   batch.add(hub, x0, zAxisFeedback(kp, kd, period));
   BatchSettings s;
-  s.dt = period;
-  s.duration = T;
-  s.outputEvery = 1000;
+  s.simulation.integrator.dt = period;
+  s.simulation.duration = T;
+  s.simulation.outputEvery = 1000;
   const Eigen::Index torque = InputLayout::kTorque + 2;
   const std::vector<double> v = rollout(batch, s, {{MetricKind::kFinalPointingError},
                                                    {MetricKind::kPeakPointingError},
@@ -128,9 +128,9 @@ TEST(BatchMetrics, SaturatedTimeCountsTheClippedSamples) {
   BatchModel batch;
   batch.add(hub, x0, c);
   BatchSettings s;
-  s.dt = 0.01;
-  s.duration = 5;
-  s.outputEvery = 100;
+  s.simulation.integrator.dt = 0.01;
+  s.simulation.duration = 5;
+  s.simulation.outputEvery = 100;
   const Eigen::Index torque = InputLayout::kTorque + 2;
   std::vector<double> saturated;
   const std::vector<double> v =
@@ -152,20 +152,20 @@ TEST(BatchMetrics, PeaksAreOverEveryStepNotTheOutputs) {
   BatchModel batch;
   batch.add(m, x0);
   BatchSettings s;
-  s.dt = 0.01;
-  s.duration = 10;
-  s.outputEvery = 500;  // three outputs: peaks from them alone would be wrong
+  s.simulation.integrator.dt = 0.01;
+  s.simulation.duration = 10;
+  s.simulation.outputEvery = 500;  // three outputs: peaks from them alone would be wrong
   const std::vector<double> v = rollout(batch, s, requests);
   std::vector<double> peak(requests.size(), 0.0), outputsOnly(requests.size(), 0.0);
   Eigen::VectorXd x = x0;
   IntegratorSettings rk4;
-  rk4.dt = s.dt;
+  rk4.dt = s.simulation.integrator.dt;
   long step = 0;
-  integrate(m, Method::kBackSubstitution, rk4, s.duration, 1, &x, [&](double, const Eigen::VectorXd& xs) {
+  integrate(m, Method::kBackSubstitution, rk4, s.simulation.duration, 1, &x, [&](double, const Eigen::VectorXd& xs) {
     for (std::size_t k = 0; k < requests.size(); ++k) {
       const double value = k == 0 ? xs.segment<3>(StateLayout::kRate).norm() / kDeg : std::abs(xs(requests[k].index));
       peak[k] = std::max(peak[k], value);
-      if (step % s.outputEvery == 0) outputsOnly[k] = std::max(outputsOnly[k], value);
+      if (step % s.simulation.outputEvery == 0) outputsOnly[k] = std::max(outputsOnly[k], value);
     }
     ++step;
     return true;
@@ -183,8 +183,8 @@ TEST(BatchMetrics, RequestsThatDoNotFitTheModelAreRefused) {
   BatchModel batch;
   batch.add(m, plausibleState(m, 4));
   BatchSettings s;
-  s.dt = 0.01;
-  s.duration = 0.1;
+  s.simulation.integrator.dt = 0.01;
+  s.simulation.duration = 0.1;
   const auto refused = [&](MetricRequest r, const std::string& needle) {
     try {
       rollout(batch, s, {{MetricKind::kPeakBodyRate}, r});
@@ -261,9 +261,9 @@ double batchResidual(const EnergyCase& c, double dt, double duration) {
   BatchModel batch;
   batch.add(c.model, c.x0, c.control);
   BatchSettings s;
-  s.dt = dt;
-  s.duration = duration;
-  s.outputEvery = 1000;
+  s.simulation.integrator.dt = dt;
+  s.simulation.duration = duration;
+  s.simulation.outputEvery = 1000;
   return rollout(batch, s, {{MetricKind::kPeakBodyRate}, {MetricKind::kEnergyBalanceResidual}})[1];
 }
 

@@ -60,6 +60,7 @@ TEST(RK4, StopsWhenTheCallbackSaysSo) {
   Eigen::VectorXd x;
   const Model sc = coastingHub(&x);
   IntegratorSettings settings;
+  settings.dt = 0.001;
   int calls = 0;
   const IntegrationStats stats = integrate(sc, Method::kBackSubstitution, settings, 1.0, 10, &x,
                                            [&](double, const Eigen::VectorXd&) { return ++calls < 3; });

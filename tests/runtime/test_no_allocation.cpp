@@ -237,9 +237,9 @@ TEST(NoAllocation, BatchRolloutStepLoop) {
       const auto allocations = [&](double duration) {
         BatchSettings s;
         if (energy) s.metrics = {{MetricKind::kEnergyBalanceResidual}, {MetricKind::kPeakBodyRate}};
-        s.dt = 1e-3;
-        s.duration = duration;
-        s.outputEvery = 1000000;  // t = 0 and the end only
+        s.simulation.integrator.dt = 1e-3;
+        s.simulation.duration = duration;
+        s.simulation.outputEvery = 1000000;  // t = 0 and the end only
         s.threads = threads;
         const BatchShape shape = batchShape(batch, s);
         std::vector<double> states(shape.instances * shape.outputs * shape.states);

@@ -48,21 +48,6 @@ std::map<std::string, std::vector<Row>> documentedTables() {
   return tables;
 }
 
-std::string shapeName(FieldShape shape) {
-  switch (shape) {
-    case FieldShape::kNumber: return "number";
-    case FieldShape::kVector3: return "3-vector";
-    case FieldShape::kMatrix3: return "3x3 matrix";
-    case FieldShape::kCount: return "integer";
-    case FieldShape::kName: return "string";
-    case FieldShape::kNameList: return "list of names";
-    case FieldShape::kVector: return "vector";
-    case FieldShape::kMatrix: return "matrix";
-    case FieldShape::kText: return "text";
-  }
-  return "?";
-}
-
 // The names a kName field takes, by its value's type.
 std::string namesOf(IntegratorSettings::Kind) {
   return std::string("\"") + integratorName(IntegratorSettings::Kind::kRK4) + "\" or \"" +
@@ -106,7 +91,7 @@ std::string text(const Eigen::MatrixXd&) { return "none"; }
 
 template <class Value>
 Row declaredRow(const FieldSpec& spec, const Value& defaultValue) {
-  return {spec.name, shapeName(spec.shape), *spec.units ? spec.units : "-",
+  return {spec.name, fieldShapeName(spec.shape), *spec.units ? spec.units : "-",
           spec.required ? "yes" : "no (default " + text(defaultValue) + ")", ruleName(spec, defaultValue), spec.doc};
 }
 
@@ -145,7 +130,7 @@ TEST(ScenarioDocs, HubTableListsTheGeneratedHubParameters) {
   const HubParams hub;
   gen::Hub<double>::visitParams(hub, [&](const char* name, gen::ParamRule rule, const auto& member) {
     const FieldShape shape = shapeOf(member);
-    declared.push_back({name, shapeName(shape), "yes", ruleName(FieldSpec{name, shape, rule, "", true, ""}, 0.0)});
+    declared.push_back({name, fieldShapeName(shape), "yes", ruleName(FieldSpec{name, shape, rule, "", true, ""}, 0.0)});
   });
   for (const Row& row : documented.at("hub")) onPage.push_back({row[0], row[1], row[3], row[4]});
   EXPECT_EQ(onPage, declared);

@@ -15,6 +15,7 @@
 
 #include <backsub/control.h>
 #include <backsub/diagnostics.h>
+#include <backsub/integrators.h>
 #include <backsub/metrics.h>
 #include <backsub/model.h>
 #include <backsub/simd.h>
@@ -57,9 +58,10 @@ class BatchModel {
 };
 
 struct BatchSettings {
-  double dt = 0.001;       // RK4 step (the last one shortened to end at `duration`, as integrate())
-  double duration = 0;
-  int outputEvery = 1;     // outputs at t = 0, every outputEvery-th step and at the end
+  // The scenario's simulation section: dt (the RK4 step, the last one shortened to end at
+  // duration, as integrate()), duration, output_every (outputs at t = 0, every output_every-th
+  // step and at the end). Its integrator must be rk4, the batch's (checked by batchShape).
+  SimulationSettings simulation;
   unsigned threads = 0;    // 0: every core (std::thread::hardware_concurrency())
   std::optional<SimdTarget> simd;  // empty: selectSimdTarget() (BACKSUB_SIMD or the widest)
   const volatile std::sig_atomic_t* stopRequested = nullptr;  // read before every step
@@ -68,13 +70,8 @@ struct BatchSettings {
   std::vector<MetricRequest> metrics;
 };
 
-struct SimulationSettings;  // integrators.h
-// The batch settings a scenario's simulation section gives (dt, duration, output_every; the
-// integrator is the batch's RK4, whatever the section names: callers refuse another one).
-BatchSettings batchSettings(const SimulationSettings& simulation);
-
-// Array sizes of a rollout; throws InputError naming simulation.dt, simulation.duration or
-// simulation.output_every for invalid settings (the rules of integrate()).
+// Array sizes of a rollout; throws InputError naming the simulation field for invalid settings
+// (the rules of integrate(), and simulation.integrator for another integrator than rk4).
 struct BatchShape {
   std::size_t instances = 0, outputs = 0, states = 0;
   std::size_t inputs = 0;  // u: InputLayout::size() of the shared structure
@@ -82,8 +79,9 @@ struct BatchShape {
   static constexpr std::size_t kDiagnostics = kNumDiagnosticColumns;
 };
 BatchShape batchShape(const BatchModel& model, const BatchSettings& settings);
-// The outputs entry of batchShape from the settings alone (before any instance exists).
-std::size_t batchOutputCount(const BatchSettings& settings);
+// The outputs entry of batchShape from the settings alone (before any instance exists), with
+// the same checks.
+std::size_t batchOutputCount(const SimulationSettings& simulation);
 
 // Memory a batch of `instances` instances like `first` takes: each instance's stored model and
 // rows, its final state and, with `histories`, its states and diagnostics at every output.

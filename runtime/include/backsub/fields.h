@@ -1,9 +1,12 @@
 #pragma once
 // The declaration of a scenario field that is not an effector parameter (hub state, external
 // loads, gravity, simulation settings): name, shape, rule, units, whether a file may omit it, and
-// the line of documentation. One table per section (visitSimulationFields in integrators.h,
-// visitHubStateFields and the others in scenario.h) drives the reader, the validator, the writer
-// and docs/scenario-format.md, the way the generated visitParams does for effector parameters.
+// the line of documentation. One table per section, beside the struct that holds its values
+// (visitHubStateFields in state_layout.h, visitLoadInputFields in input_layout.h,
+// visitSimulationFields in integrators.h, visitControlFields in control.h), and one list of the
+// sections (visitScenarioSections in scenario.h), drive the reader, the validator, the writer,
+// the Python keywords and docs/scenario-format.md, the way the generated visitParams does for
+// effector parameters.
 // A field a file may omit takes the value its C++ member is initialised with.
 
 #include <Eigen/Core>
@@ -18,6 +21,22 @@ namespace backsub {
 // kName: one of a fixed set of names (an enum); kNameList: an array of strings; kVector: an array
 // of numbers of any length; kMatrix: an array of rows of numbers; kText: a string.
 enum class FieldShape { kNumber, kVector3, kMatrix3, kCount, kName, kNameList, kVector, kMatrix, kText };
+
+// The shape as the documentation and the Python module name it.
+inline const char* fieldShapeName(FieldShape shape) {
+  switch (shape) {
+    case FieldShape::kNumber: return "number";
+    case FieldShape::kVector3: return "3-vector";
+    case FieldShape::kMatrix3: return "3x3 matrix";
+    case FieldShape::kCount: return "integer";
+    case FieldShape::kName: return "string";
+    case FieldShape::kNameList: return "list of names";
+    case FieldShape::kVector: return "vector";
+    case FieldShape::kMatrix: return "matrix";
+    case FieldShape::kText: return "text";
+  }
+  return "?";
+}
 
 struct FieldSpec {
   const char* name;

@@ -12,9 +12,10 @@
 
 namespace backsub {
 
+// The defaults are those of a scenario file that omits the field (visitSimulationFields).
 struct IntegratorSettings {
   enum class Kind { kRK4, kRKF45 } kind = Kind::kRK4;
-  double dt = 0.001;        // RK4 step; for RKF45 the output interval
+  double dt = 0.01;         // RK4 step; for RKF45 the output interval
   double relTol = 1e-10;    // RKF45 only
   double absTol = 1e-12;    // RKF45 only
 };
@@ -27,7 +28,7 @@ bool parseIntegratorName(std::string_view name, IntegratorSettings::Kind* kind);
 // A run's settings: the scenario file's "simulation" section. The defaults are those of a file
 // that omits the optional fields.
 struct SimulationSettings {
-  IntegratorSettings integrator{IntegratorSettings::Kind::kRK4, 0.01, 1e-10, 1e-12};
+  IntegratorSettings integrator;
   double duration = 10.0;
   int outputEvery = 1;
 };
@@ -58,6 +59,10 @@ void visitSimulationFields(Simulation& s, F&& f) {
 // The rules of the simulation fields, and the step count's bound (stepCount). Throws InputError
 // naming the field ("simulation.dt: must be > 0, is 0"). integrate() applies the same check.
 void validateSimulationSettings(const SimulationSettings& settings);
+
+// The outputs a run of valid settings records: t = 0, then for RK4 every output_every-th step and
+// the last one, for RKF45 every dt. Validates them first (validateSimulationSettings).
+std::size_t outputCount(const SimulationSettings& settings);
 
 // Called at t = 0 and at every output time with the state there. Return false to stop early.
 using OutputCallback = std::function<bool(double t, const Eigen::VectorXd& x)>;
