@@ -47,7 +47,7 @@ def _simulation_keywords(func):
     func.__signature__ = sig.replace(parameters=own[:1] + keywords + own[1:])
     lines = [f"{f['name']}{' [' + f['units'] + ']' if f['units'] else ''}: {f['doc']}"
              + (f" ({f['rule']})" if f["rule"] and f["rule"] != "any finite value" else "") for f in fields]
-    func.__doc__ += "\n\nSettings (the scenario file's simulation section):\n" + "\n".join(lines)
+    func.__doc__ = inspect.cleandoc(func.__doc__) + "\n\nSettings (the scenario file's simulation section):\n" + "\n".join(lines)
     return func
 
 
