@@ -18,11 +18,9 @@ add_executable(backsub_cli
   linearize.cpp
   batch.cpp
   batch_file.cpp
-  interrupt.cpp
   matrix_export.cpp
   input.cpp
   json_text.cpp
-  output_file.cpp
   progress.cpp
   runnable.cpp
   view.cpp
@@ -30,7 +28,7 @@ add_executable(backsub_cli
 target_include_directories(backsub_cli PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 # The batch results file (docs/batch-file.md).
 find_package(netCDF REQUIRED)
-target_link_libraries(backsub_cli PRIVATE backsub::backsub backsub_view_page nlohmann_json::nlohmann_json netCDF::netcdf)
+target_link_libraries(backsub_cli PRIVATE backsub::backsub backsub_frontend backsub_view_page nlohmann_json::nlohmann_json netCDF::netcdf)
 set_target_properties(backsub_cli PROPERTIES
   OUTPUT_NAME backsub
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/apps")

@@ -19,6 +19,7 @@
 
 #include <backsub/batch.h>
 #include <backsub/limits.h>
+#include <backsub/paths.h>
 
 #include "batch_file.h"
 #include "cli.h"
@@ -30,17 +31,6 @@ namespace backsub::cli {
 namespace {
 
 using Json = nlohmann::json;
-
-// Every number of `value`, named path, path[i] or path[i][j], and path.field for an object.
-void flatten(const Json& value, const std::string& path, std::vector<std::pair<std::string, double>>* out) {
-  if (value.is_number()) {
-    out->emplace_back(path, value.get<double>());
-  } else if (value.is_array()) {
-    for (std::size_t i = 0; i < value.size(); ++i) flatten(value[i], path + "[" + std::to_string(i) + "]", out);
-  } else if (value.is_object()) {
-    for (const auto& [key, v] : value.items()) flatten(v, path + "." + key, out);
-  }
-}
 
 // Built-in dispersions (docs/batch.md): instance 0 is the nominal scenario; every other one has
 // each mass scaled by 1 + 0.01 z, each hub rate component shifted by 0.001 z rad/s and each
@@ -61,11 +51,11 @@ std::vector<Json> dispersions(const Json& nominal, long count, unsigned long lon
       if (!nominal.contains(E::kListName)) return;
       const Json& list = nominal[E::kListName];
       for (std::size_t i = 0; i < list.size(); ++i) {
-        const std::string at = std::string(E::kListName) + "[" + std::to_string(i) + "].";
-        if (list[i].contains("mass")) o[at + "mass"] = list[i]["mass"].get<double>() * (1 + on * 0.01 * z(rng));
+        const std::string at = elementPath(E::kListName, i);
+        if (list[i].contains("mass")) o[memberPath(at, "mass")] = list[i]["mass"].get<double>() * (1 + on * 0.01 * z(rng));
         for (const char* q : E::kCoordNames) {
           const double q0 = list[i].contains(q) ? list[i][q].get<double>() : 0.0;
-          o[at + q] = q0 + on * 0.01 * z(rng);
+          o[memberPath(at, q)] = q0 + on * 0.01 * z(rng);
         }
       }
     });
@@ -94,7 +84,7 @@ std::vector<Json> overridesFromFile(const std::string& path) {
 void checkInstance(const Json& overrides, const Scenario& nominal, const Scenario& instance,
                    const std::string& where) {
   for (const auto& [path, value] : overrides.items()) {
-    if (path == "simulation" || path.rfind("simulation.", 0) == 0) {
+    if (parsePath(path, where).front().member == "simulation") {
       throw InputError(where + ": '" + path + "': the simulation settings are the batch's, not an "
                        "instance's (set them in the scenario)");
     }
@@ -168,7 +158,9 @@ int runBatch(const Options& o) {
       throw InputError(source + ": " + e.what());
     }
     values.emplace_back();
-    for (const auto& [path, value] : overrides[i].items()) flatten(doc[detail::pointerOf(path, where)], path, &values.back());
+    for (const auto& [path, value] : overrides[i].items()) {
+      for (const auto& entry : detail::flattenNumbers(doc[detail::pointerOf(path, where)], path)) values.back().push_back(entry);
+    }
     for (const auto& [name, v] : values.back()) {
       if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
     }

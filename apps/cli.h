@@ -11,14 +11,9 @@
 #include <backsub/evaluator.h>
 
 #include "method_names.h"
+#include "usage_error.h"
 
 namespace backsub::cli {
-
-// A malformed command line. Like a bad scenario it exits with status 2.
-class UsageError : public InputError {
- public:
-  using InputError::InputError;
-};
 
 struct Options {
   std::string command;       // a command's name (kCommands in args.cpp) or "help"

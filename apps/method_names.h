@@ -1,16 +1,13 @@
 #pragma once
-// The --method values, the one list of them (the library names no command-line flag).
+// The --method flag's value; the names themselves are the library's (backsub/methods.h).
 
 #include <string>
 
-#include <backsub/evaluator.h>
+#include <backsub/methods.h>
 
 namespace backsub::cli {
 
-// "backsub", "householder-qr", "col-piv-qr", "lu", "ldlt"; throws InputError naming "--method".
+// The method called `name`; throws InputError naming "--method" otherwise.
 Method parseMethod(const std::string& name);
-const char* methodName(Method method);
-// Every method, in the order above.
-const Method* allMethods(std::size_t* count);
 
 }  // namespace backsub::cli

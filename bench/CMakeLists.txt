@@ -28,7 +28,7 @@ endif()
 
 # `backsub view` of the default run: the page writer's own work (docs/viewer.md).
 if(TARGET backsub_view_page AND TARGET backsub_cli)
-  add_executable(view_bench view_bench.cpp ${PROJECT_SOURCE_DIR}/apps/output_file.cpp)
+  add_executable(view_bench view_bench.cpp)
   target_link_libraries(view_bench PRIVATE backsub_view_page benchmark::benchmark)
   target_compile_definitions(view_bench PRIVATE BACKSUB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              BACKSUB_EXE="$<TARGET_FILE:backsub_cli>")

@@ -12,11 +12,9 @@ endif()
 
 set(BACKSUB_PYTHON_PACKAGE_DIR "${CMAKE_BINARY_DIR}/python/backsub")
 pybind11_add_module(backsub_python MODULE
-  src/module.cpp src/registry.cpp src/system.cpp src/batch.cpp src/linear.cpp src/view.cpp
-  "${PROJECT_SOURCE_DIR}/apps/method_names.cpp" "${PROJECT_SOURCE_DIR}/apps/interrupt.cpp"
-  "${PROJECT_SOURCE_DIR}/apps/output_file.cpp")
-target_include_directories(backsub_python PRIVATE "${PROJECT_SOURCE_DIR}/apps")
-target_link_libraries(backsub_python PRIVATE backsub::backsub backsub_view_page nlohmann_json::nlohmann_json)
+  src/module.cpp src/registry.cpp src/system.cpp src/batch.cpp src/linear.cpp src/view.cpp)
+target_link_libraries(backsub_python PRIVATE backsub::backsub backsub_frontend backsub_view_page
+                      nlohmann_json::nlohmann_json)
 set_target_properties(backsub_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY "${BACKSUB_PYTHON_PACKAGE_DIR}")

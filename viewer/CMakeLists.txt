@@ -1,4 +1,4 @@
-# The viewer page writer (apps/view_page.*) with the viewer script embedded: used by the
+# The viewer page writer (view_page.*) with the viewer script embedded: used by the
 # `backsub view` command and the Python package's Result.view().
 #
 # viewer/dist/viewer.js is committed (built from viewer/src by `npm run build` in viewer/, three.js
@@ -29,9 +29,9 @@ configure_file("${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cpp.new"
                "${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cpp" COPYONLY)
 
 add_library(backsub_view_page STATIC
-  "${PROJECT_SOURCE_DIR}/apps/view_page.cpp"
+  view_page.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cpp")
-target_include_directories(backsub_view_page PUBLIC "${PROJECT_SOURCE_DIR}/apps")
-target_link_libraries(backsub_view_page PUBLIC backsub::backsub)
+target_include_directories(backsub_view_page PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(backsub_view_page PUBLIC backsub::backsub backsub_frontend)
 set_target_properties(backsub_view_page PROPERTIES POSITION_INDEPENDENT_CODE ON)
 backsub_strict_warnings(backsub_view_page)

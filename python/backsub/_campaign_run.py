@@ -18,7 +18,7 @@ import numpy as np
 
 from . import _core
 from ._core import InputError
-from .campaign import Campaign, _get, coordinate_paths, flatten, read_json
+from .campaign import Campaign, _get, _section, coordinate_paths, flatten, read_json
 from ._campaign_metrics import pointing_indices
 
 FORMAT = "backsub-campaign 1"
@@ -78,7 +78,7 @@ def summarize(c, runs, drawn, out, systems):
     model_names = out["parameter_names"] + out["state_names"]
     model_values = np.concatenate([out["parameters"], out["initial_states"]], axis=1)
     column = {n: k for k, n in enumerate(model_names)}
-    control = [n for n in names if re.match(r"control(\.|\[)", n)]
+    control = [n for n in names if _section(n, "dispersions") == "control"]
     for n in names:
         if n not in column and n not in control:
             raise InputError(f"dispersions: '{n}' is not a model parameter or initial state")

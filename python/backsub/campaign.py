@@ -11,7 +11,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import re
 
 import numpy as np
 
@@ -30,35 +29,23 @@ _MAX_REDRAWS = 100
 MAX_RUNS = 10**9
 
 
-def _index_paths(doc, path, where):
-    """Expands every [*] of `path` over the elements of the nominal document's arrays."""
-    m = re.search(r"\[\*\]", path)
-    if not m:
-        return [path]
-    head = path[:m.start()]
-    node = _walk(doc, head, where, path, "object")
-    if not isinstance(node, list):
-        raise InputError(f"{where}: '{path}': {head} is not a list")
-    out = []
-    for i in range(len(node)):
-        out += _index_paths(doc, f"{head}[{i}]{path[m.end():]}", where)
-    return out
-
-
-def _walk(doc, path, where, shown, what):
-    """The node at `path`; a missing step is an error naming `shown` (the user's whole path)."""
+# The path language (parsing, [*], entry names) is the library's (backsub/paths.h), through _core.
+def _get(doc, path, where):
+    """The value at a concrete field path of a scenario document (a dict)."""
     node = doc
-    for part in re.findall(r"[^.\[\]]+|\[\d+\]", path):
-        key = int(part[1:-1]) if part.startswith("[") else part
+    for key in _core.path_steps(path, where):
         try:
+            if isinstance(key, int) != isinstance(node, list):
+                raise TypeError
             node = node[key]
         except (KeyError, IndexError, TypeError):
-            raise InputError(f"{where}: '{shown}': no such {what} in the scenario") from None
+            raise InputError(f"{where}: '{path}': no such field in the scenario") from None
     return node
 
 
-def _get(doc, path, where):
-    return _walk(doc, path, where, path, "field")
+def _section(path, where):
+    """The scenario section a field path (with [*] or not) starts with: "hub", "control", ..."""
+    return _core.path_steps(path, where, every_index=True)[0]
 
 
 def _axis_angle(axis, angle):
@@ -97,7 +84,7 @@ def dcm_to_mrp(c):
 class Dispersion:
     """One entry of `dispersions`, expanded to concrete paths (no [*])."""
 
-    def __init__(self, spec, k, nominal):
+    def __init__(self, spec, k, nominal_json):
         self.where = f"dispersions[{k}]"
         if not isinstance(spec, dict) or "path" not in spec or "distribution" not in spec:
             raise InputError(f"{self.where}: must be an object with path and distribution")
@@ -105,7 +92,7 @@ class Dispersion:
         if not isinstance(self.path, str):
             raise InputError(f"{self.where}.path: must be a string")
         where = f"{self.where} ({self.path})"
-        if re.match(r"simulation(\.|\[|$)", self.path):
+        if _section(self.path, f"{where}.path") == "simulation":
             raise InputError(f"{where}.path: the simulation settings are the batch's, not a run's "
                              "(set them with overrides)")
         if self.dist not in DISTRIBUTIONS:
@@ -128,7 +115,8 @@ class Dispersion:
                 if not isinstance(v, (int, float)) or isinstance(v, bool) or not np.isfinite(v) or v < 0:
                     raise InputError(f"{where}.{key}: must be a number >= 0")
                 setattr(self, key, float(v))
-        self.paths = _index_paths(nominal, self.path, where)
+        self.paths = _core.expand_path(nominal_json, self.path, where)
+        nominal = json.loads(nominal_json)
         self.nominal = []
         for p in self.paths:
             node = _get(nominal, p, where)  # InputError (a ValueError) when there is no such field
@@ -205,8 +193,7 @@ class Campaign:
         specs = doc.get("dispersions", [])
         if not isinstance(specs, list):
             raise InputError(f"{source}: dispersions: must be an array")
-        nominal = json.loads(self.base_json)
-        self.dispersions = [Dispersion(s, k, nominal) for k, s in enumerate(specs)]
+        self.dispersions = [Dispersion(s, k, self.base_json) for k, s in enumerate(specs)]
         retain = doc.get("retain", {})
         self.retain_every = retain.get("every", 0) if isinstance(retain, dict) else None
         if not isinstance(self.retain_every, int) or isinstance(self.retain_every, bool) or self.retain_every < 0:
@@ -274,7 +261,7 @@ class Campaign:
 
     def checks_runs(self):
         """Whether check_runs builds every run (a controller field is dispersed)."""
-        return any(re.match(r"control(\.|\[|$)", d.path) for d in self.dispersions)
+        return any(_section(d.path, d.where) == "control" for d in self.dispersions)
 
     def _int(self, key, lo, default=None):
         v = self.doc.get(key, default)
@@ -352,6 +339,6 @@ def summary_names(parameter_names, coordinates, metrics=()):
 
 
 def flatten(path, value):
-    """[(path, number)]: path, path[i], path[i][j], as the batch file's parameter names."""
+    """[(path, number)]: path, path[i], path[i][j] (C order), as the batch file's parameter names."""
     v = np.asarray(value, float)
-    return [(path + "".join(f"[{j}]" for j in idx), float(v[idx])) for idx in np.ndindex(v.shape)]
+    return list(zip(_core.entry_paths(path, list(v.shape)), v.ravel().tolist()))

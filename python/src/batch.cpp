@@ -1,6 +1,8 @@
 // batch_rollout(): many Systems of one structure through the C++ batch rollout (docs/batch.md)
 // with the GIL released, into NumPy arrays. with_overrides(): a System with scenario field paths
-// overridden, by the same code as `backsub batch --overrides` (apps/overrides.cpp).
+// overridden, by the same code as `backsub batch --overrides` (detail/overrides.h). The path
+// functions (path_steps, expand_path, entry_paths, state_paths) are the library's (paths.h), so
+// that campaigns read the same path language.
 //
 // The applied parameters are read back from the BatchModel's own rows (the values the lanes
 // integrate), not from the scenarios: a dispersion that never reached the model shows up there.
@@ -14,7 +16,6 @@
 #include <cstdlib>
 #include <optional>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include <backsub/batch.h>
@@ -23,6 +24,7 @@
 #include <backsub/detail/scenario_document.h>
 #include <backsub/errors.h>
 #include <backsub/limits.h>
+#include <backsub/paths.h>
 #include <backsub/scenario.h>
 
 #include "core.h"
@@ -32,56 +34,6 @@ namespace backsub::python {
 namespace {
 
 using Json = nlohmann::json;
-
-// Scenario paths of every value of one model, in the order of BatchModel's parameter rows
-// (block by block, effector by effector, visitParams order, matrices column-major).
-std::vector<std::string> parameterPaths(const Model& model) {
-  std::vector<std::string> out;
-  model.forEachStore([&](const auto& store) {
-    using Type = typename std::decay_t<decltype(store)>::Type;
-    for (std::size_t e = 0; e < store.params.size(); ++e) {
-      std::string prefix;
-      if constexpr (std::is_same_v<Type, gen::Hub<double>>) {
-        prefix = "hub.";
-      } else {
-        prefix = std::string(Type::kListName) + "[" + std::to_string(e) + "].";
-      }
-      Type::visitParams(store.params[e], [&](const char* name, gen::ParamRule, const auto& v) {
-        using V = std::decay_t<decltype(v)>;
-        if constexpr (std::is_arithmetic_v<V>) {
-          out.push_back(prefix + name);
-        } else if constexpr (V::ColsAtCompileTime == 1) {
-          for (int i = 0; i < V::RowsAtCompileTime; ++i) out.push_back(prefix + name + "[" + std::to_string(i) + "]");
-        } else {
-          for (int c = 0; c < V::ColsAtCompileTime; ++c) {
-            for (int r = 0; r < V::RowsAtCompileTime; ++r) {
-              out.push_back(prefix + name + "[" + std::to_string(r) + "][" + std::to_string(c) + "]");
-            }
-          }
-        }
-      });
-    }
-  });
-  // BatchModel::loads(): the external loads (the first inputs), then gravity.
-  const std::vector<std::string> inputs = model.inputs().paths();
-  out.insert(out.end(), inputs.begin(), inputs.begin() + InputLayout::kNumLoads);
-  out.emplace_back("gravity.mu");
-  return out;
-}
-
-// Scenario paths of the state entries: hub.sigma_BN[0], hinged_rigid_bodies[2].theta_dot, ...
-std::vector<std::string> statePaths(const StateLayout& layout) {
-  std::vector<std::string> out(static_cast<std::size_t>(layout.size()));
-  for (const auto& [name, offset] : StateLayout::hubStates()) {
-    for (int i = 0; i < 3; ++i) out[static_cast<std::size_t>(offset + i)] = "hub." + std::string(name) + "[" + std::to_string(i) + "]";
-  }
-  for (const CoordinateSlot& s : layout.coordinateSlots()) {
-    const std::string p = std::string(s.listName) + "[" + std::to_string(s.index) + "]." + s.name;
-    out[static_cast<std::size_t>(s.offset)] = p;
-    out[static_cast<std::size_t>(s.rateOffset)] = p + "_dot";
-  }
-  return out;
-}
 
 template <typename T>
 py::array_t<T> zeros(std::vector<py::ssize_t> shape) {
@@ -331,6 +283,31 @@ void bindBatch(py::module_& m) {
         "physical memory and the address-space limit.");
   m.def("state_paths", [](const System& s) { return statePaths(s.model->layout()); }, py::arg("system"),
         "The scenario paths of the state entries (as batch_rollout's state_names).");
+  m.def("path_steps", [](const std::string& path, const std::string& where, bool everyIndex) {
+          py::list out;
+          for (const PathStep& step : parsePath(path, where, everyIndex)) {
+            switch (step.kind) {
+              case PathStep::Kind::kMember: out.append(py::str(step.member)); break;
+              case PathStep::Kind::kIndex: out.append(py::int_(step.index)); break;
+              case PathStep::Kind::kEveryIndex: out.append(py::none()); break;
+            }
+          }
+          return out;
+        }, py::arg("path"), py::arg("where"), py::arg("every_index") = false,
+        "The steps of a scenario field path (\"hinged_rigid_bodies[0].k\" -> "
+        "[\"hinged_rigid_bodies\", 0, \"k\"]; [*] is None where every_index allows it); InputError "
+        "starting with `where` for anything that is not a field path.");
+  m.def("expand_path", [](const std::string& scenario, const std::string& path, const std::string& where) {
+          return detail::expandPath(backsub::detail::parseDocument(scenario, where), path, where);
+        }, py::arg("scenario"), py::arg("path"), py::arg("where"),
+        "The concrete field paths `path` stands for in a scenario (JSON text): each [*] expanded over "
+        "the elements of its array; InputError starting with `where` when what a [*] follows is "
+        "missing or not an array.");
+  m.def("entry_paths", [](const std::string& path, const std::vector<std::size_t>& shape) {
+          return entryPaths(path, shape);
+        }, py::arg("path"), py::arg("shape"),
+        "The field paths of every entry of a value of `shape` at `path`, in C order: path, "
+        "path[i] or path[i][j] (the names of batch and campaign parameters).");
   m.def("with_overrides", &withOverrides, py::arg("system"), py::arg("overrides"), py::arg("where"),
         "A new System: `system`'s scenario with overrides (JSON text: an object of field paths, "
         "as `backsub batch --overrides`) applied and validated; InputError messages start with `where`.");

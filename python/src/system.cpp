@@ -17,11 +17,11 @@
 #include <backsub/full_matrix.h>
 #include <backsub/limits.h>
 #include <backsub/linearize.h>
+#include <backsub/methods.h>
 #include <backsub/scenario.h>
 
 #include "core.h"
 #include "interrupt.h"
-#include "method_names.h"
 
 namespace backsub::python {
 namespace {
@@ -49,13 +49,11 @@ double monotonicSeconds() {
 }
 
 Method methodFromName(const std::string& name) {
-  try {
-    return cli::parseMethod(name);
-  } catch (const InputError& e) {
-    // The CLI names its flag; here the field is the keyword argument.
-    const std::string what = e.what();
-    throw InputError("method" + what.substr(what.find(':')));
+  Method method;
+  if (!parseMethodName(name, &method)) {
+    throw InputError("method: unknown method '" + name + "' (expected " + methodChoices() + ")");
   }
+  return method;
 }
 
 Eigen::VectorXd stateFrom(const System& s, const Array& x) {
@@ -438,10 +436,8 @@ void bindSystem(py::module_& m) {
       }, py::arg("sigma_BN"), py::arg("sigma_RN"),
       "The MRP set of B relative to R (the attitude error linear_state_feedback uses).");
   m.def("methods", [] {
-    std::size_t n = 0;
-    const Method* all = cli::allMethods(&n);
     std::vector<std::string> out;
-    for (std::size_t i = 0; i < n; ++i) out.emplace_back(cli::methodName(all[i]));
+    for (const Method m : kAllMethods) out.emplace_back(methodName(m));
     return out;
   }, "Method names derivatives() and simulate() take.");
 }

@@ -1,5 +1,5 @@
 // The viewer page from Python (docs/viewer.md): Result.view() and `python3 -m backsub view`,
-// through the same page writer as `backsub view` (apps/view_page.h).
+// through the same page writer as `backsub view` (viewer/view_page.h).
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>

@@ -1,6 +1,7 @@
 #include <backsub/input_layout.h>
 
 #include <backsub/model.h>
+#include <backsub/paths.h>
 
 namespace backsub {
 namespace detail {
@@ -18,7 +19,7 @@ std::vector<ActuatorScalar> actuatorScalarsOf() {
   forEachActuatorScalar<Type>(p, [&](const char* name, int k, const double& v) {
     std::size_t entry = 0;
     while (lane[entry] != &v) ++entry;
-    out.push_back({k < 0 ? std::string(name) : std::string(name) + "[" + std::to_string(k) + "]", entry});
+    out.push_back({k < 0 ? std::string(name) : elementPath(name, static_cast<std::size_t>(k)), entry});
   });
   return out;
 }
@@ -53,45 +54,45 @@ template <class F>
 void InputLayout::visit(F&& f) const {
   Eigen::Vector3d any;
   visitLoadInputFields(any, any, [&](const FieldSpec& spec, const Eigen::Vector3d&, Eigen::Index offset) {
-    for (int i = 0; i < 3; ++i) {
-      const std::string name = std::string(spec.name) + "[" + std::to_string(i) + "]";
-      f(offset + i, name, "external." + name, std::string(spec.units));
+    const std::vector<std::string> entries = entryPaths(memberPath(kLoadsSection, spec.name), {3});
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      f(offset + static_cast<Eigen::Index>(i), entries[i], std::string(spec.units));
     }
   });
   for (int b = 1; b < StateLayout::kNumBlocks; ++b) {
     const StateLayout::Block& block = state_.blocks()[static_cast<std::size_t>(b)];
     for (std::size_t i = 0; i < block.count; ++i) {
-      const std::string prefix = std::string(block.listName) + "[" + std::to_string(i) + "].";
+      const std::string effector = elementPath(block.listName, i);
       Eigen::Index next = offset(b, i);
       for (const detail::ActuatorScalar& a : detail::actuatorScalars(b)) {
-        f(next++, prefix + a.name, prefix + a.name, std::string());
+        f(next++, memberPath(effector, a.name), std::string());
       }
     }
   }
 }
 
-std::vector<std::string> InputLayout::names() const {
+std::vector<std::string> InputLayout::paths() const {
   std::vector<std::string> out;
-  visit([&](Eigen::Index, const std::string& name, const std::string&, const std::string&) { out.push_back(name); });
+  visit([&](Eigen::Index, const std::string& path, const std::string&) { out.push_back(path); });
   return out;
 }
 
-std::vector<std::string> InputLayout::paths() const {
+std::vector<std::string> InputLayout::names() const {
   std::vector<std::string> out;
-  visit([&](Eigen::Index, const std::string&, const std::string& path, const std::string&) { out.push_back(path); });
+  visit([&](Eigen::Index, const std::string& path, const std::string&) { out.push_back(inputName(path)); });
   return out;
 }
 
 std::vector<std::string> InputLayout::units() const {
   std::vector<std::string> out;
-  visit([&](Eigen::Index, const std::string&, const std::string&, const std::string& u) { out.push_back(u); });
+  visit([&](Eigen::Index, const std::string&, const std::string& u) { out.push_back(u); });
   return out;
 }
 
 Eigen::Index InputLayout::find(std::string_view name) const {
   Eigen::Index found = -1;
-  visit([&](Eigen::Index i, const std::string& n, const std::string&, const std::string&) {
-    if (found < 0 && n == name) found = i;
+  visit([&](Eigen::Index i, const std::string& path, const std::string&) {
+    if (found < 0 && inputName(path) == name) found = i;
   });
   return found;
 }

@@ -2,6 +2,7 @@
 
 #include <backsub/detail/json_document.h>
 #include <backsub/errors.h>
+#include <backsub/paths.h>
 
 namespace backsub::detail {
 
@@ -9,31 +10,15 @@ using Json = nlohmann::json;
 
 // "hinged_rigid_bodies[0].k" -> /hinged_rigid_bodies/0/k, the scenario's own field paths.
 Json::json_pointer pointerOf(const std::string& path, const std::string& where) {
-  std::string pointer;
-  std::size_t i = 0;
-  const auto bad = [&]() {
-    return InputError(where + ": '" + path + "' is not a field path like hinged_rigid_bodies[0].k");
-  };
-  while (i < path.size()) {
-    const std::size_t end = path.find_first_of(".[", i);
-    const std::string name = path.substr(i, end == std::string::npos ? std::string::npos : end - i);
-    if (name.empty()) throw bad();
-    pointer += "/" + name;
-    i = end == std::string::npos ? path.size() : end;
-    while (i < path.size() && path[i] == '[') {
-      const std::size_t close = path.find(']', i);
-      const std::string index = close == std::string::npos ? "" : path.substr(i + 1, close - i - 1);
-      if (index.empty() || index.find_first_not_of("0123456789") != std::string::npos) throw bad();
-      pointer += "/" + index;
-      i = close + 1;
-    }
-    if (i < path.size()) {
-      if (path[i] != '.' || i + 1 == path.size()) throw bad();
-      ++i;
+  Json::json_pointer pointer;
+  for (const PathStep& step : parsePath(path, where)) {
+    if (step.kind == PathStep::Kind::kMember) {
+      pointer /= step.member;
+    } else {
+      pointer /= step.index;
     }
   }
-  if (pointer.empty()) throw bad();
-  return Json::json_pointer(pointer);
+  return pointer;
 }
 
 namespace {
@@ -69,6 +54,53 @@ Json applyOverrides(const Json& nominal, const Json& overrides, const std::strin
     doc[p] = value;
   }
   return doc;
+}
+
+std::vector<std::string> expandPath(const Json& doc, const std::string& path, const std::string& where) {
+  const std::vector<PathStep> steps = parsePath(path, where, true);
+  std::vector<std::string> out;
+  // Depth first, so that the paths come in the arrays' order, the first [*] outermost.
+  const auto expand = [&](const auto& self, std::vector<PathStep> head, std::size_t next, const Json* node) -> void {
+    for (std::size_t k = next; k < steps.size(); ++k) {
+      if (steps[k].kind == PathStep::Kind::kEveryIndex) {
+        if (node == nullptr) throw InputError(where + ": '" + path + "': no such object in the scenario");
+        if (!node->is_array()) throw InputError(where + ": '" + path + "': " + pathString(head) + " is not a list");
+        for (std::size_t i = 0; i < node->size(); ++i) {
+          std::vector<PathStep> element = head;
+          element.push_back({PathStep::Kind::kIndex, {}, i});
+          self(self, element, k + 1, &(*node)[i]);
+        }
+        return;
+      }
+      const PathStep& s = steps[k];
+      if (node != nullptr && s.kind == PathStep::Kind::kMember && node->is_object() && node->contains(s.member)) {
+        node = &(*node)[s.member];
+      } else if (node != nullptr && s.kind == PathStep::Kind::kIndex && node->is_array() && s.index < node->size()) {
+        node = &(*node)[s.index];
+      } else {
+        node = nullptr;  // an error only if a [*] follows
+      }
+      head.push_back(s);
+    }
+    out.push_back(pathString(head));
+  };
+  expand(expand, {}, 0, &doc);
+  return out;
+}
+
+std::vector<std::pair<std::string, double>> flattenNumbers(const Json& value, const std::string& path) {
+  std::vector<std::pair<std::string, double>> out;
+  const auto flatten = [&](const auto& self, const Json& v, const std::string& at) -> void {
+    if (v.is_number()) {
+      out.emplace_back(at, v.get<double>());
+    } else if (v.is_array()) {
+      for (std::size_t i = 0; i < v.size(); ++i) self(self, v[i], elementPath(at, i));
+    } else if (v.is_object()) {
+      for (const auto& [key, member] : v.items()) self(self, member, memberPath(at, key));
+    }
+  };
+  flatten(flatten, value, path);
+  return out;
 }
 
 }  // namespace backsub::detail

@@ -4,6 +4,7 @@
 
 #include <backsub/dynamics.h>
 #include <backsub/mrp.h>
+#include <backsub/paths.h>
 
 namespace backsub {
 namespace {
@@ -44,7 +45,7 @@ std::vector<BodyPose> bodyPoses(const Model& model, const Eigen::VectorXd& x) {
     Type::bodyPoses(s.params[i], q, &poses);
     const bool hub = std::decay_t<decltype(s)>::kBlock == 0;
     const std::string effector =
-        hub ? std::string("hub") : std::string(Type::kListName) + "[" + std::to_string(i) + "]";
+        hub ? std::string(kHubSection) : elementPath(Type::kListName, i);
     for (int j = 0; j < Type::kNumBodies; ++j) {
       BodyPose b;
       b.effector = effector;

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <istream>
 
+#include <backsub/paths.h>
 #include <backsub/scenario.h>
 
 #include <backsub/detail/json_document.h>
@@ -231,7 +232,7 @@ void readEffectorList(const json& j, std::vector<EffectorState<T>>* list) {
   list->clear();
   for (std::size_t i = 0; i < j.size(); ++i) {
     EffectorState<T> e;
-    Fields fields(j[i], listName + "[" + std::to_string(i) + "]");
+    Fields fields(j[i], elementPath(listName, i));
     declareParams<Type>(fields, e.params);
     for (const char* coord : Type::kCoordNames) {
       fields.allow(coord);

@@ -6,6 +6,7 @@
 
 #include <backsub/diagnostics.h>
 #include <backsub/param_rules.h>
+#include <backsub/paths.h>
 #include <backsub/scenario.h>
 
 namespace backsub {
@@ -21,10 +22,10 @@ template <template <typename> class T>
 void checkList(const std::vector<EffectorState<T>>& list) {
   using Type = T<double>;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string path = std::string(Type::kListName) + "[" + std::to_string(i) + "]";
+    const std::string path = elementPath(Type::kListName, i);
     validateParams<Type>(list[i].params, path);
     for (int c = 0; c < Type::kNumCoords; ++c) {
-      const std::string coord = path + "." + Type::kCoordNames[static_cast<std::size_t>(c)];
+      const std::string coord = memberPath(path, Type::kCoordNames[static_cast<std::size_t>(c)]);
       checkParamRule(coord, ParamRule::kAny, list[i].q(c));
       checkParamRule(coord + "_dot", ParamRule::kAny, list[i].qDot(c));
     }

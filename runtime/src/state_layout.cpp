@@ -1,5 +1,7 @@
 #include <backsub/state_layout.h>
 
+#include <backsub/paths.h>
+
 #include <stdexcept>
 
 namespace backsub {
@@ -109,15 +111,8 @@ std::vector<Eigen::Index> StateLayout::rateIndices() const {
 }
 
 std::vector<std::string> StateLayout::stateNames() const {
-  std::vector<std::string> names(static_cast<std::size_t>(size()));
-  for (const auto& [name, offset] : hubStates()) {
-    for (int i = 0; i < 3; ++i) names[static_cast<std::size_t>(offset + i)] = std::string(name) + "_" + std::to_string(i);
-  }
-  for (const CoordinateSlot& slot : coordinateSlots()) {
-    const std::string prefix = std::string(slot.listName) + "_" + std::to_string(slot.index) + "_" + slot.name;
-    names[static_cast<std::size_t>(slot.offset)] = prefix;
-    names[static_cast<std::size_t>(slot.rateOffset)] = prefix + "_dot";
-  }
+  std::vector<std::string> names;
+  for (const std::string& path : statePaths(*this)) names.push_back(stateColumnName(path));
   return names;
 }
 

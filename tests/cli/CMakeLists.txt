@@ -2,10 +2,8 @@
 
 if(TARGET backsub_cli)
   add_executable(backsub_cli_tests cli_runner.cpp test_all_scenarios.cpp test_cli_bad_input.cpp
-                                   test_cli_runs.cpp test_cli_control.cpp test_cli_reliability.cpp test_method_names.cpp
-                                   "${PROJECT_SOURCE_DIR}/apps/method_names.cpp")
-  target_include_directories(backsub_cli_tests PRIVATE "${PROJECT_SOURCE_DIR}/apps"
-                             "${PROJECT_SOURCE_DIR}/tests/support")
+                                   test_cli_runs.cpp test_cli_control.cpp test_cli_reliability.cpp)
+  target_include_directories(backsub_cli_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")
   target_link_libraries(backsub_cli_tests PRIVATE backsub::backsub nlohmann_json::nlohmann_json
                         GTest::gtest_main)
   target_compile_definitions(backsub_cli_tests PRIVATE

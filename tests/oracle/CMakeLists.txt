@@ -7,8 +7,7 @@
 #                                          built from its model file by model_bridge.py
 #   oracle.kanes_method.mixed              the same with one effector of every type
 #   oracle.kanes_method.linearize          test_linearize_kane.py: KanesMethod.linearize vs `backsub linearize`
-add_executable(oracle_dump oracle_dump.cpp "${PROJECT_SOURCE_DIR}/apps/method_names.cpp")
-target_include_directories(oracle_dump PRIVATE "${PROJECT_SOURCE_DIR}/apps")
+add_executable(oracle_dump oracle_dump.cpp)
 target_link_libraries(oracle_dump PRIVATE backsub::backsub nlohmann_json::nlohmann_json)
 backsub_strict_warnings(oracle_dump)
 

@@ -25,9 +25,9 @@
 #include <vector>
 
 #include <backsub/backsub.h>
-#include "method_names.h"
 #include <backsub/full_matrix.h>
 #include <backsub/scenario.h>
+#include <backsub/methods.h>
 
 namespace {
 
@@ -123,12 +123,10 @@ int run() {
   std::ostringstream os;
   os << "{\n  \"state\": " << vecJson(x) << ",\n  \"M\": " << matJson(M) << ",\n  \"f\": "
      << vecJson(f) << ",\n  \"acc\": {";
-  std::size_t numMethods = 0;
-  const backsub::Method* methods = backsub::cli::allMethods(&numMethods);
   bool first = true;
-  for (std::size_t k = 0; k < numMethods; ++k) {
-    const Eigen::VectorXd acc = backsub::Evaluator(sc, methods[k]).accelerations(x);
-    os << (first ? "\n" : ",\n") << "    \"" << backsub::cli::methodName(methods[k]) << "\": " << vecJson(acc);
+  for (const backsub::Method method : backsub::kAllMethods) {
+    const Eigen::VectorXd acc = backsub::Evaluator(sc, method).accelerations(x);
+    os << (first ? "\n" : ",\n") << "    \"" << backsub::methodName(method) << "\": " << vecJson(acc);
     first = false;
   }
   const backsub::Diagnostics d = diagnostics(sc, x);

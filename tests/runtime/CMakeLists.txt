@@ -28,10 +28,9 @@ backsub_runtime_test(runtime_tests
   test_scalar_types.cpp
   test_batch.cpp
   test_effector_lanes.cpp
-  # Failure messages name methods as the command line does.
-  ${PROJECT_SOURCE_DIR}/apps/method_names.cpp)
+  test_method_names.cpp)
 # test_effector_lanes.cpp calls the kernels' sine and cosine (runtime/src/batch/kernel.h).
-target_include_directories(runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/runtime/src)
+target_include_directories(runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
 find_package(Threads REQUIRED)
 target_link_libraries(runtime_tests PRIVATE Threads::Threads)
 
@@ -52,8 +51,8 @@ add_test(NAME runtime.batch_kernel_isolation
 # The scenario loader, validator, writer and their documentation, in process.
 add_executable(backsub_scenario_tests test_scenario_loader.cpp test_scenario_generic.cpp
                                       test_every_type_scenario.cpp test_scenario_docs.cpp test_poses.cpp
-                                      "${PROJECT_SOURCE_DIR}/apps/method_names.cpp")
-target_include_directories(backsub_scenario_tests PRIVATE "${PROJECT_SOURCE_DIR}/apps" ${BACKSUB_TEST_SUPPORT_DIR})
+                                      test_paths.cpp)
+target_include_directories(backsub_scenario_tests PRIVATE ${BACKSUB_TEST_SUPPORT_DIR})
 target_link_libraries(backsub_scenario_tests PRIVATE backsub::backsub nlohmann_json::nlohmann_json
                       GTest::gtest_main)
 target_compile_definitions(backsub_scenario_tests PRIVATE

@@ -4,13 +4,13 @@
 
 #include <backsub/integrators.h>
 #include <backsub/mrp.h>
+#include <backsub/methods.h>
 
 #include <cmath>
 #include <iostream>
 #include <vector>
 
 #include "analytic_support.h"
-#include "method_names.h"
 #include "random_system.h"
 
 namespace backsub {
@@ -192,10 +192,10 @@ TEST(Gravity, ActsUniformlyAtTheSystemCenterOfMass) {
   sc.setGravity(mu);
   for (const Method method : {Method::kBackSubstitution, Method::kHouseholderQR}) {
     with = Evaluator(sc, method).accelerations(x);
-    EXPECT_LT((with.head<3>() - without.head<3>() - g_N).norm(), 1e-12 * g_N.norm()) << cli::methodName(method);
+    EXPECT_LT((with.head<3>() - without.head<3>() - g_N).norm(), 1e-12 * g_N.norm()) << methodName(method);
     EXPECT_LT((with.tail(with.size() - 3) - without.tail(without.size() - 3)).norm(),
               1e-12 * without.norm())
-        << cli::methodName(method);
+        << methodName(method);
   }
 }
 

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <backsub/integrators.h>
 #include <backsub/mrp.h>
+#include <backsub/methods.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,15 +15,11 @@
 #include <vector>
 
 #include "analytic_support.h"
-#include "method_names.h"
 
 namespace backsub {
 namespace {
 
 using namespace analytic_support;
-
-constexpr Method kAllMethods[] = {Method::kBackSubstitution, Method::kHouseholderQR,
-                                  Method::kColPivHouseholderQR, Method::kPartialPivLU, Method::kLDLT};
 
 // Inertia of a point mass m at r about the origin (parallel-axis term).
 Mat3 pointInertia(double m, const Vec3& r) {
@@ -207,10 +204,10 @@ TEST(ReactionWheel, PrincipalAxisHubSpinsUpOppositeWithScalarClosedForm) {
     acc = Evaluator(sc, method).accelerations(x);
     const Vec3 rDDot = acc.head<3>(), wDot = acc.segment<3>(3);
     // Round-off: the solves lose ~1e-13 of the largest term; the closed form is exact.
-    EXPECT_LT((wDot - omegaDot).norm(), 1e-12 * omegaDot.norm()) << cli::methodName(method) << wDot.transpose();
-    EXPECT_NEAR(acc(6), thetaDDot, 1e-12 * thetaDDot) << cli::methodName(method);
+    EXPECT_LT((wDot - omegaDot).norm(), 1e-12 * omegaDot.norm()) << methodName(method) << wDot.transpose();
+    EXPECT_NEAR(acc(6), thetaDDot, 1e-12 * thetaDDot) << methodName(method);
     EXPECT_LT((rDDot - general.rDDot_N).norm(), 1e-12 * general.rDDot_N.norm() + 1e-15)
-        << cli::methodName(method);
+        << methodName(method);
     if (method == Method::kBackSubstitution) {
       std::cout << "reaction wheel (principal): omegaDot3 " << wDot(2) << " vs " << omegaDot(2)
                 << ", relative error " << (wDot - omegaDot).norm() / omegaDot.norm()
@@ -232,9 +229,9 @@ TEST(ReactionWheel, GeneralMountMatchesTheMatrixClosedForm) {
     const double eW = (acc.segment<3>(3) - f.omegaDot_B).norm() / f.omegaDot_B.norm();
     const double eT = std::abs(acc(6) / f.thetaDDot - 1);
     const double eR = (acc.head<3>() - f.rDDot_N).norm() / f.rDDot_N.norm();
-    EXPECT_LT(eW, 1e-12) << cli::methodName(method);
-    EXPECT_LT(eT, 1e-12) << cli::methodName(method);
-    EXPECT_LT(eR, 1e-12) << cli::methodName(method);
+    EXPECT_LT(eW, 1e-12) << methodName(method);
+    EXPECT_LT(eT, 1e-12) << methodName(method);
+    EXPECT_LT(eR, 1e-12) << methodName(method);
     if (method == Method::kBackSubstitution) {
       std::cout << "reaction wheel (general): relative errors omegaDot " << eW << ", thetaDDot " << eT
                 << ", rDDot " << eR << "\n";

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <backsub/integrators.h>
 #include <backsub/mrp.h>
+#include <backsub/methods.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,16 +16,12 @@
 #include <vector>
 
 #include "analytic_support.h"
-#include "method_names.h"
 
 namespace backsub {
 namespace {
 
 using namespace analytic_support;
 using Cmg = gen::Vscmg<double>;
-
-constexpr Method kAllMethods[] = {Method::kBackSubstitution, Method::kHouseholderQR,
-                                  Method::kColPivHouseholderQR, Method::kPartialPivLU, Method::kLDLT};
 
 // dcm_3(t) of docs/effector-types.md: a frame rotated by t about its parent's third axis.
 Mat3 rotationAbout3(double t) {
@@ -181,9 +178,9 @@ TEST(VscmgReactionWheel, BalancedWithItsGimbalAtRestSpinsUpLikeAReactionWheel) {
   for (const Method method : kAllMethods) {
     Eigen::VectorXd acc;
     acc = Evaluator(sc, method).accelerations(x);
-    EXPECT_LT((acc.segment<3>(3) - Vec3(0, 0, omegaDot3)).norm(), 1e-12 * std::abs(omegaDot3)) << cli::methodName(method);
-    EXPECT_LT(std::abs(acc(6)), 1e-12 * std::abs(thetaDDot)) << cli::methodName(method) << ": the gimbal moved";
-    EXPECT_NEAR(acc(7), thetaDDot, 1e-12 * thetaDDot) << cli::methodName(method);
+    EXPECT_LT((acc.segment<3>(3) - Vec3(0, 0, omegaDot3)).norm(), 1e-12 * std::abs(omegaDot3)) << methodName(method);
+    EXPECT_LT(std::abs(acc(6)), 1e-12 * std::abs(thetaDDot)) << methodName(method) << ": the gimbal moved";
+    EXPECT_NEAR(acc(7), thetaDDot, 1e-12 * thetaDDot) << methodName(method);
   }
 
   // 30 s of spin-up (the wheel reaches ~70 rad/s): the rates grow linearly, the gimbal stays, and

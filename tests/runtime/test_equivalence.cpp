@@ -6,9 +6,9 @@
 #include <iostream>
 
 #include <backsub/mrp.h>
+#include <backsub/methods.h>
 
 #include "effector_cases.h"
-#include "method_names.h"
 #include "random_system.h"
 
 namespace backsub {
@@ -49,7 +49,7 @@ TEST_P(Equivalence, BackSubstitutionMatchesEveryFullMatrixSolver) {
         acc = Evaluator(sc, method).accelerations(x);
         const double relative = (acc - reference).norm() / reference.norm();
         worst = std::max(worst, relative);
-        EXPECT_LT(relative, 1e-10) << cli::methodName(method) << ", trial " << trial << ", rate scale "
+        EXPECT_LT(relative, 1e-10) << methodName(method) << ", trial " << trial << ", rate scale "
                                    << rateScale << ", " << static_cast<std::size_t>(sc.layout().numCoordinates()) << " coordinates";
       }
     }
@@ -72,7 +72,7 @@ TEST_P(Equivalence, DerivativesAgreeAcrossMethods) {
     for (const Method method : kFullMatrixMethods) {
       Eigen::VectorXd xDot;
       Evaluator(sc, method).derivatives(x, &xDot);
-      EXPECT_LT((xDot - reference).norm(), 1e-10 * reference.norm()) << cli::methodName(method);
+      EXPECT_LT((xDot - reference).norm(), 1e-10 * reference.norm()) << methodName(method);
     }
   }
 }

@@ -15,8 +15,8 @@
 #include <backsub/evaluator.h>
 #include <backsub/integrators.h>
 #include <backsub/scenario.h>
+#include <backsub/methods.h>
 
-#include "method_names.h"
 
 namespace backsub {
 namespace {
@@ -58,7 +58,7 @@ TEST(EveryTypeScenario, EveryMethodAgreesWithBackSubstitution) {
       const Eigen::VectorXd acc = Evaluator(sc, m).accelerations(x);
       const double e = (acc - reference).norm() / reference.norm();
       worst = std::max(worst, e);
-      EXPECT_LT(e, 1e-11) << cli::methodName(m) << " at sample " << sample;
+      EXPECT_LT(e, 1e-11) << methodName(m) << " at sample " << sample;
     }
     integrate(sc, Method::kBackSubstitution, settings, 5.0, 500, &x, [](double, const Eigen::VectorXd&) {
       return true;

@@ -6,6 +6,7 @@
 #include <backsub/dynamics.h>
 #include <backsub/evaluator.h>
 #include <backsub/integrators.h>
+#include <backsub/methods.h>
 #include <backsub/model.h>
 #include <backsub/poses.h>
 #include <backsub/state_layout.h>

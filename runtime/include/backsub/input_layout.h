@@ -25,6 +25,9 @@
 
 namespace backsub {
 
+// The scenario section of the external loads (a load input's path is external.<field>[i]).
+inline constexpr char kLoadsSection[] = "external";
+
 // Calls f(FieldSpec, member, input offset) for the external loads, in input order: the names of
 // the inputs, of the scenario's "external" fields and their units.
 template <class Vector3, class F>
@@ -81,11 +84,11 @@ class InputLayout {
            perEffector(block) * static_cast<Eigen::Index>(index);
   }
 
-  // linearize's input names: "force_B[0]" ... "torque_B[2]", then
-  // "<kListName>[i].<name>" ("spinning_bodies[0].motor_torque").
-  std::vector<std::string> names() const;
   // The scenario path of each input: "external.force_B[0]", ..., "spinning_bodies[0].motor_torque".
   std::vector<std::string> paths() const;
+  // linearize's input names, inputName() of each path (paths.h): "force_B[0]" ... "torque_B[2]",
+  // then "<kListName>[i].<name>" ("spinning_bodies[0].motor_torque").
+  std::vector<std::string> names() const;
   // Units of each input where the declaration gives them ("N", "N m" for the loads), else "".
   std::vector<std::string> units() const;
   // Index of the input called `name` (names()), or -1.
@@ -95,7 +98,7 @@ class InputLayout {
   void renumber(const StateLayout& layout);
 
  private:
-  // Calls f(index, name, path, units) for every input, in order.
+  // Calls f(index, path, units) for every input, in order.
   template <class F>
   void visit(F&& f) const;
 

@@ -88,7 +88,7 @@ struct SectionSpec {
 template <class Sc, class F>  // Scenario, const or not
 void visitScenarioSections(Sc& s, F&& f) {
   using gen::ParamRule;
-  f(SectionSpec{"external", 2, nullptr, "constant force and torque on the hub (omitted: none)"}, [&](auto&& g) {
+  f(SectionSpec{kLoadsSection, 2, nullptr, "constant force and torque on the hub (omitted: none)"}, [&](auto&& g) {
     // The fields are the load inputs' declaration (input_layout.h).
     visitLoadInputFields(s.force_B, s.torque_B, [&](const FieldSpec& spec, auto& v, Eigen::Index) { g(spec, v); });
   });

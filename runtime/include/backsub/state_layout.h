@@ -151,8 +151,9 @@ class StateLayout {
   // rates (v_BN_N, omega_BN_B, then every coordinate's rate), entry by entry in the same order.
   std::vector<Eigen::Index> configurationIndices() const;
   std::vector<Eigen::Index> rateIndices() const;
-  // A name for every state entry: "r_BN_N_0" ... "omega_BN_B_2", then
-  // "<listName>_<index>_<coordinate>" and "<listName>_<index>_<coordinate>_dot".
+  // A name for every state entry, the CSV column of its path (stateColumnName(statePaths()),
+  // paths.h): "r_BN_N_0" ... "omega_BN_B_2", then "<listName>_<index>_<coordinate>" and
+  // "<listName>_<index>_<coordinate>_dot".
   std::vector<std::string> stateNames() const;
   // The hub's entries: {"r_BN_N", kPosition}, ... in state order.
   static const std::array<std::pair<const char*, Eigen::Index>, 4>& hubStates();
@@ -175,6 +176,9 @@ class StateLayout {
   std::array<Block, kNumBlocks> blocks_;
   Eigen::Index numCoordinates_ = 0;
 };
+
+// The scenario section of the hub (a hub state's path is hub.<field>[i]).
+inline constexpr char kHubSection[] = "hub";
 
 // Calls f(FieldSpec, member, state offset) for the hub's four states, in state order: the names
 // of the state entries, of the scenario's "hub" fields and of the CSV columns.

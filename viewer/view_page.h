@@ -46,7 +46,7 @@ std::vector<std::size_t> thinnedFrames(std::size_t n, std::size_t budget);
 // The page (docs/viewer.md, SPEC section 8): the scene JSON, the plots and the viewer script.
 std::string viewPage(const Model& model, const RunSeries& run, const ViewSettings& settings);
 
-// Writes the page to outPath (a temporary file renamed when complete, apps/output_file.h), after
+// Writes the page to outPath (a temporary file renamed when complete, frontend/output_file.h), after
 // refusing an outPath that names one of `inputs` (the scenario, the run). Returns its size.
 std::size_t writeViewPage(const std::string& outPath, const std::vector<std::string>& inputs,
                           const Model& model, const RunSeries& run, const ViewSettings& settings);

@@ -19,7 +19,7 @@
 
 #include <backsub/errors.h>
 
-#include "cli.h"
+#include "usage_error.h"
 
 namespace backsub::cli {
 namespace {
