@@ -19,6 +19,7 @@
 #include <unsupported/Eigen/AutoDiff>
 #include <backsub/mrp.h>
 #include <backsub/number_format.h>
+#include <backsub/paths.h>
 
 namespace backsub {
 namespace {
@@ -41,12 +42,12 @@ std::vector<Eigen::Index> indicesOf(const std::vector<std::string>& names,
   for (std::size_t i = 0; i < names.size(); ++i) {
     const auto it = std::find(known.begin(), known.end(), names[i]);
     if (it == known.end()) {
-      fail(field + "[" + std::to_string(i) + "]",
+      fail(elementPath(field, i),
            "unknown " + std::string(what) + " \"" + names[i] + "\" (the model's " + what + "s: " + list(known) + ")");
     }
     const auto index = static_cast<Eigen::Index>(it - known.begin());
     if (std::find(out.begin(), out.end(), index) != out.end()) {
-      fail(field + "[" + std::to_string(i) + "]", "\"" + names[i] + "\" is named twice");
+      fail(elementPath(field, i), "\"" + names[i] + "\" is named twice");
     }
     out.push_back(index);
   }

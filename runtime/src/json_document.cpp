@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <backsub/errors.h>
+#include <backsub/paths.h>
 #include <backsub/scenario.h>
 
 namespace backsub::detail {
@@ -130,11 +131,7 @@ class StructureCheck {
   std::string path() const {
     std::string p;
     for (const Frame& f : frames_) {
-      if (f.isObject) {
-        p += (p.empty() ? "" : ".") + f.key;
-      } else {
-        p += "[" + std::to_string(f.index) + "]";
-      }
+      p = f.isObject ? (p.empty() ? f.key : memberPath(p, f.key)) : elementPath(p, f.index);
     }
     return p;
   }

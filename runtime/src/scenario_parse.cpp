@@ -165,7 +165,7 @@ void read(const json& j, const std::string& path, std::vector<std::string>& out)
   if (!j.is_array()) fail(path, std::string("must be an array of names, not ") + kindOf(j));
   out.clear();
   for (std::size_t i = 0; i < j.size(); ++i) {
-    if (!j[i].is_string()) fail(path + "[" + std::to_string(i) + "]", std::string("must be a name, not ") + kindOf(j[i]));
+    if (!j[i].is_string()) fail(elementPath(path, i), std::string("must be a name, not ") + kindOf(j[i]));
     out.push_back(j[i].get<std::string>());
   }
 }
@@ -174,7 +174,7 @@ void read(const json& j, const std::string& path, Eigen::VectorXd& out) {
   if (!j.is_array()) fail(path, std::string("must be an array of numbers, not ") + kindOf(j));
   out.resize(static_cast<Eigen::Index>(j.size()));
   for (std::size_t i = 0; i < j.size(); ++i) {
-    out(static_cast<Eigen::Index>(i)) = readNumber(j[i], path + "[" + std::to_string(i) + "]");
+    out(static_cast<Eigen::Index>(i)) = readNumber(j[i], elementPath(path, i));
   }
 }
 
@@ -192,7 +192,7 @@ void read(const json& j, const std::string& path, Eigen::MatrixXd& out) {
     }
     for (std::size_t c = 0; c < cols; ++c) {
       out(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
-          readNumber(j[r][c], path + "[" + std::to_string(r) + "][" + std::to_string(c) + "]");
+          readNumber(j[r][c], elementPath(elementPath(path, r), c));
     }
   }
 }
