@@ -45,7 +45,7 @@ Json applyOverrides(const Json& nominal, const Json& overrides, const std::strin
       const Json::json_pointer parent = p.parent_pointer();
       exists = doc.contains(parent) &&
                (doc[parent].is_object() || (doc[parent].is_array() && doc.contains(p)));
-    } catch (const Json::exception&) {  // an index past what an integer holds
+    } catch (const Json::exception&) {  // a step nlohmann refuses to resolve: no such object either
       exists = false;
     }
     if (!exists) {
