@@ -4,6 +4,8 @@
 #include <backsub/errors.h>
 #include <backsub/paths.h>
 
+#include <algorithm>
+
 namespace backsub::detail {
 
 using Json = nlohmann::json;
@@ -58,6 +60,8 @@ Json applyOverrides(const Json& nominal, const Json& overrides, const std::strin
 
 std::vector<std::string> expandPath(const Json& doc, const std::string& path, const std::string& where) {
   const std::vector<PathStep> steps = parsePath(path, where, true);
+  const auto every = [](const PathStep& s) { return s.kind == PathStep::Kind::kEveryIndex; };
+  if (std::none_of(steps.begin(), steps.end(), every)) return {path};  // as given, checked by the caller
   std::vector<std::string> out;
   // Depth first, so that the paths come in the arrays' order, the first [*] outermost.
   const auto expand = [&](const auto& self, std::vector<PathStep> head, std::size_t next, const Json* node) -> void {

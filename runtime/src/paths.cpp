@@ -1,5 +1,7 @@
 #include <backsub/paths.h>
 
+#include <algorithm>
+#include <limits>
 #include <type_traits>
 
 #include <backsub/errors.h>
@@ -24,12 +26,19 @@ std::vector<PathStep> parsePath(std::string_view path, const std::string& where,
       if (index == "*" && everyIndex) {
         steps.push_back({PathStep::Kind::kEveryIndex, {}, 0});
       } else {
-        // Digits only, no leading zero, and no more than an index can hold.
+        // Digits only, no leading zero. An index past what size_t holds is kept as its largest
+        // value: a well-formed path to an element no array has (no such object, not a bad path).
         if (index.empty() || index.find_first_not_of("0123456789") != std::string_view::npos ||
-            (index.size() > 1 && index[0] == '0') || index.size() > 18) {
+            (index.size() > 1 && index[0] == '0')) {
           throw bad();
         }
-        steps.push_back({PathStep::Kind::kIndex, {}, std::stoull(std::string(index))});
+        constexpr std::size_t kMax = std::numeric_limits<std::size_t>::max();
+        std::size_t value = 0;
+        for (const char d : index) {
+          const auto digit = static_cast<std::size_t>(d - '0');
+          value = value > (kMax - digit) / 10 ? kMax : value * 10 + digit;
+        }
+        steps.push_back({PathStep::Kind::kIndex, {}, value});
       }
       i = close + 1;
     }

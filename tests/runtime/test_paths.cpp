@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,7 @@ TEST(Paths, ParseAndPrintAreInverse) {
 
 TEST(Paths, AnythingElseIsRefusedNamingThePath) {
   for (const char* bad : {"", ".", "hub.", ".hub", "hub..mass", "hub[", "hub[]", "hub[x]", "hub[-1]", "hub[01]",
-                          "hub[0]x", "hub]", "hub[*]", "hub[1234567890123456789]"}) {
+                          "hub[0]x", "hub]", "hub[*]"}) {
     try {
       parsePath(bad, "where");
       ADD_FAILURE() << "accepted '" << bad << "'";
@@ -40,6 +41,14 @@ TEST(Paths, AnythingElseIsRefusedNamingThePath) {
       EXPECT_EQ(std::string(e.what()), std::string("where: '") + bad + "' is not a field path like hinged_rigid_bodies[0].k");
     }
   }
+}
+
+TEST(Paths, AnIndexPastWhatSizeTHoldsIsAPathToNoElement) {
+  const std::vector<PathStep> steps = parsePath("a[99999999999999999999].k", "t");
+  ASSERT_EQ(steps.size(), 3u);
+  EXPECT_EQ(steps[1].index, std::numeric_limits<std::size_t>::max());
+  const nlohmann::json doc = nlohmann::json::parse(R"({"a": [{"k": 1}]})");
+  EXPECT_THROW(detail::applyOverrides(doc, {{"a[99999999999999999999].k", 2}}, "t"), InputError);
 }
 
 TEST(Paths, EntryPathsAreInCOrder) {
