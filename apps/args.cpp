@@ -1,4 +1,5 @@
 #include <charconv>
+#include <cstdlib>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -101,18 +102,22 @@ void checkView(const Options& o, const std::set<std::string>&) {
 
 // The command table: parsing, the usage text and dispatch all read it.
 const CommandSpec kCommands[] = {
-    {"simulate", false, {"--out", "--final", "--method", "--json"}, nullptr, runSimulate,
+    {"simulate", false, {"--out", "--final", "--method", "--json", "--simd"}, nullptr, runSimulate,
      R"(  simulate [SCENARIO.json] [--out FILE.csv] [--final FILE.json] [--method M] [--json]
+        [--simd scalar|sse2|avx2]
       Integrates the scenario (without a file: the built-in default, scenarios/default.json)
       and prints a summary: steps, wall time, final state, energy and momentum drift.
       --out FILE.csv     time history: t, hub states, effector states, energy and momentum
       --final FILE.json  a scenario whose initial state is the final state (to continue a run)
       --json             the summary as one JSON object on stdout
+      --simd NAME        back-substitution's instruction set (default: BACKSUB_SIMD or the
+                         widest; the results agree to rounding)
 )"},
     // derivatives' output is JSON anyway; --json is accepted.
-    {"derivatives", true, {"--method", "--json"}, nullptr, runDerivatives,
-     R"(  derivatives SCENARIO.json [--method M]
+    {"derivatives", true, {"--method", "--json", "--simd"}, nullptr, runDerivatives,
+     R"(  derivatives SCENARIO.json [--method M] [--simd scalar|sse2|avx2]
       The state derivative at the initial state, as one JSON object (17 significant digits).
+      --simd NAME        as for simulate
 )"},
     {"validate", true, {}, nullptr, runValidate,
      R"(  validate SCENARIO.json
@@ -162,6 +167,11 @@ const CommandSpec* findCommand(const std::string& name) {
     if (name == command.name) return &command;
   }
   return nullptr;
+}
+
+SimdTarget simdTarget(const Options& o, bool kernelsOnly) {
+  if (!o.simd.empty()) return parseSimdTarget(o.simd, "--simd", kernelsOnly);
+  return simdTargetFromVariable(std::getenv(kSimdVariable), kernelsOnly).value_or(widestSimdTarget());
 }
 
 const std::string& usageText() {

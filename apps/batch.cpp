@@ -124,11 +124,7 @@ int runBatch(const Options& o) {
                          {{"the scenario", o.scenarioPath}, {"--overrides", o.overridesPath}});
   BatchSettings settings = batchSettings(input.scenario.simulation);
   settings.threads = o.threads;
-  if (!o.simd.empty()) {
-    SimdTarget t;
-    if (!parseSimdTargetName(o.simd, &t) || t == SimdTarget::kScalar) throw UsageError("--simd: must be sse2 or avx2, is '" + o.simd + "'");
-    settings.simd = selectSimdTarget(t, "--simd");
-  }
+  settings.simd = simdTarget(o, /*kernelsOnly=*/true);
   // The size is known before any instance exists: refuse what cannot fit at once.
   const Model nominalModel = buildModel(input.scenario);
   const std::size_t outputs = batchOutputCount(settings);

@@ -33,7 +33,7 @@ struct Options {
   long count = 0;             // --count (0: not given)
   unsigned long long seed = 1;  // --seed
   unsigned threads = 0;       // --threads (0: every core)
-  std::string simd;           // --simd (empty: BACKSUB_SIMD or the widest)
+  std::string simd;           // --simd (empty: BACKSUB_SIMD or the widest; simdTarget())
   // view
   std::string runPath;        // --run
   std::size_t frames = 2000;  // --frames
@@ -56,6 +56,10 @@ struct CommandSpec {
 Options parseArgs(const std::vector<std::string>& args);
 const std::string& usageText();
 const CommandSpec* findCommand(const std::string& name);  // null for an unknown name
+// The SIMD target of back-substitution: --simd, else the environment's BACKSUB_SIMD, else the
+// widest this CPU runs. `kernelsOnly` for batch, whose lanes need SIMD kernels. Throws InputError
+// naming --simd or BACKSUB_SIMD.
+SimdTarget simdTarget(const Options& options, bool kernelsOnly = false);
 
 int runSimulate(const Options& options);
 int runDerivatives(const Options& options);

@@ -16,7 +16,7 @@ int runDerivatives(const Options& o) {
   const Model model = buildModel(input.scenario);
   const Eigen::VectorXd x = initialState(input.scenario, model);
   Eigen::VectorXd xDot(x.size());
-  Evaluator(model, o.method).derivatives(x, &xDot);
+  Evaluator(model, o.method, simdTarget(o)).derivatives(x, &xDot);
   if (!xDot.allFinite()) {
     throw std::runtime_error(input.name + ": the state derivative is not finite (singular system?)");
   }

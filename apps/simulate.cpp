@@ -108,6 +108,7 @@ int runSimulate(const Options& o) {
   const ScenarioControl control = makeControl(scenario.control, model);
   std::vector<Eigen::Index> controlled;  // the CSV's u_ columns
   for (const std::string& name : scenario.control.inputs) controlled.push_back(model.inputs().find(name));
+  const SimdTarget simd = simdTarget(o);
 
   // 2. Outputs under temporary names; their destructors remove them if anything below throws,
   // a signal included once the guard is in place.
@@ -129,7 +130,7 @@ int runSimulate(const Options& o) {
   Clock::duration outputTime{};
   report.inputNames = model.inputs().names();
   {
-    Evaluator evaluator(model, o.method);
+    Evaluator evaluator(model, o.method, simd);
     std::optional<InputWork> work;
     if (control.controller) work.emplace(model);
     std::vector<double> extra(controlled.size() + 2);

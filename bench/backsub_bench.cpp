@@ -154,8 +154,7 @@ const bool registered = [] {
     auto* b = benchmark::RegisterBenchmark(name, derivativeEvaluation, method);
     for (const auto& [ns, np] : grid()) b->Args({ns, np});
   }
-  for (const backsub::SimdTarget t :
-       {backsub::SimdTarget::kScalar, backsub::SimdTarget::kSse2, backsub::SimdTarget::kAvx2}) {
+  for (const backsub::SimdTarget t : backsub::simdTargets()) {
     auto* b = benchmark::RegisterBenchmark(
         (std::string("BackSubstitution_") + backsub::simdTargetName(t)).c_str(), derivativeOnTarget, t);
     for (const auto& [ns, np] : grid()) b->Args({ns, np});

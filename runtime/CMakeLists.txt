@@ -17,23 +17,25 @@ set_target_properties(backsub PROPERTIES POSITION_INDEPENDENT_CODE ON)
 backsub_strict_warnings(backsub)
 set_target_properties(backsub PROPERTIES EXPORT_NAME backsub)
 
-# The batch rollout's SIMD kernels: one file per instruction set, the only files compiled with
-# that set's flags; the library picks one at run time (simd.h, docs/simd-dispatch.md). Each file
-# renames xsimd's namespace, so that no inline function of xsimd compiled for AVX2 can be the copy
-# the linker keeps for another file; Eigen's alignment stays that of the generic files (16
-# bytes), so that every type both kinds of file see has one layout. No FMA contraction: every
-# target computes the same bits.
-function(backsub_batch_kernel arch flags)
-  add_library(backsub_batch_${arch} OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/src/batch/kernel_${arch}.cpp)
-  target_compile_options(backsub_batch_${arch} PRIVATE ${flags} -ffp-contract=off)
-  target_compile_definitions(backsub_batch_${arch} PRIVATE
+# The SIMD kernels (the batch rollout's and the derivative path's effector lanes): one file per
+# instruction set, the only files compiled with that set's flags; the library picks one at run
+# time (simd.h, docs/simd-dispatch.md). Each file renames xsimd's namespace, so that no inline
+# function of xsimd compiled for AVX2 can be the copy the linker keeps for another file; Eigen's
+# alignment stays that of the generic files (16 bytes), so that every type both kinds of file see
+# has one layout. No FMA contraction: every target computes the same bits. The targets are
+# collected in the global property BACKSUB_SIMD_KERNEL_TARGETS, which the tests iterate.
+function(backsub_simd_kernel arch flags)
+  add_library(backsub_simd_${arch} OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/src/simd/kernel_${arch}.cpp)
+  target_compile_options(backsub_simd_${arch} PRIVATE ${flags} -ffp-contract=off)
+  target_compile_definitions(backsub_simd_${arch} PRIVATE
     xsimd=backsub_xsimd_${arch} ${BACKSUB_EIGEN_ABI})
-  target_link_libraries(backsub_batch_${arch} PRIVATE backsub::generated Eigen3::Eigen xsimd)
-  target_include_directories(backsub_batch_${arch} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  set_target_properties(backsub_batch_${arch} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  backsub_strict_warnings(backsub_batch_${arch})
-  target_sources(backsub PRIVATE $<TARGET_OBJECTS:backsub_batch_${arch}>)
+  target_link_libraries(backsub_simd_${arch} PRIVATE backsub::generated Eigen3::Eigen xsimd)
+  target_include_directories(backsub_simd_${arch} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  set_target_properties(backsub_simd_${arch} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  backsub_strict_warnings(backsub_simd_${arch})
+  target_sources(backsub PRIVATE $<TARGET_OBJECTS:backsub_simd_${arch}>)
+  set_property(GLOBAL APPEND PROPERTY BACKSUB_SIMD_KERNEL_TARGETS ${arch})
 endfunction()
-backsub_batch_kernel(sse2 -msse2)
-backsub_batch_kernel(avx2 -mavx2)
+backsub_simd_kernel(sse2 -msse2)
+backsub_simd_kernel(avx2 -mavx2)
 target_link_libraries(backsub PRIVATE Threads::Threads)

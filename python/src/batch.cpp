@@ -178,11 +178,7 @@ py::dict batchRollout(const std::vector<std::shared_ptr<System>>& systems, unsig
   BatchSettings settings = batchSettings(sim);
   settings.threads = threads;
   settings.metrics = metricRequests(metrics, batch.instance(0));
-  if (simd) {
-    SimdTarget t;
-    if (!parseSimdTargetName(*simd, &t) || t == SimdTarget::kScalar) throw InputError("simd: must be sse2 or avx2, is '" + *simd + "'");
-    settings.simd = selectSimdTarget(t, "simd");
-  }
+  settings.simd = simd ? parseSimdTarget(*simd, "simd", /*kernelsOnly=*/true) : environmentSimdTarget(true);
   const BatchShape shape = batchShape(batch, settings);
   const auto n = static_cast<py::ssize_t>(shape.instances);
   const auto outputs = static_cast<py::ssize_t>(shape.outputs);

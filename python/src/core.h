@@ -11,6 +11,7 @@
 
 #include <backsub/model.h>
 #include <backsub/scenario.h>
+#include <backsub/simd.h>
 
 namespace backsub::python {
 namespace py = pybind11;
@@ -27,6 +28,11 @@ struct System {
 
   explicit System(Scenario s) : scenario(std::move(s)), model(std::make_shared<Model>(buildModel(scenario))) {}
 };
+
+// The SIMD target of back-substitution and of batch_rollout() without simd=: the environment's
+// BACKSUB_SIMD (the module is an edge; the library reads no environment), else the widest this
+// CPU runs. `kernelsOnly` for the batch. Throws InputError naming BACKSUB_SIMD.
+SimdTarget environmentSimdTarget(bool kernelsOnly = false);
 
 void bindRegistry(py::module_& m);
 void bindSystem(py::module_& m);

@@ -207,6 +207,7 @@ std::unique_ptr<History> simulate(const System& s, std::optional<double> duratio
     stepsPerSample(control.loop.period, settings.dt);  // InputError before the run starts
   }
 
+  const SimdTarget simd = environmentSimdTarget();
   // Keeps the model alive even if Python drops the System while the GIL is released.
   const std::shared_ptr<const Model> model = s.model;
   auto h = std::make_unique<History>();
@@ -224,7 +225,7 @@ std::unique_ptr<History> simulate(const System& s, std::optional<double> duratio
   {
     py::gil_scoped_release release;
     h->wallStart = monotonicSeconds();
-    Evaluator evaluator(*model, method);
+    Evaluator evaluator(*model, method, simd);
     auto lastSignalCheck = Clock::now();
     const OutputCallback output = [&](double t, const Eigen::VectorXd& state) {
       h->t.push_back(t);
@@ -264,6 +265,10 @@ std::unique_ptr<History> simulate(const System& s, std::optional<double> duratio
 }
 
 }  // namespace
+
+SimdTarget environmentSimdTarget(bool kernelsOnly) {
+  return simdTargetFromVariable(std::getenv(kSimdVariable), kernelsOnly).value_or(widestSimdTarget());
+}
 
 void bindSystem(py::module_& m) {
   py::class_<History>(m, "History", "A simulation's outputs; its arrays are read-only views of "
@@ -356,7 +361,7 @@ void bindSystem(py::module_& m) {
           [](const System& s, const Array& x, std::optional<Array> u, const std::string& method) -> Eigen::VectorXd {
             const Eigen::VectorXd state = stateFrom(s, x);
             Eigen::VectorXd xDot(state.size());
-            Evaluator evaluator(*s.model, methodFromName(method));
+            Evaluator evaluator(*s.model, methodFromName(method), environmentSimdTarget());
             if (u) {
               evaluator.derivatives(state, inputsFrom(s, *u), &xDot);
             } else {

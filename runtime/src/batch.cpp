@@ -1,6 +1,6 @@
 // The generic half of the batch rollout: instances into structure-of-arrays rows, settings, the
 // worker threads and the outputs (diagnostics in double, per instance). The lanes are in
-// batch/kernel_<arch>.cpp.
+// simd/kernel_<arch>.cpp.
 #include <backsub/batch.h>
 
 #include <backsub/detail/rk4.h>
@@ -20,7 +20,7 @@
 #include <thread>
 #include <type_traits>
 
-#include "batch/kernel.h"
+#include "simd/kernel.h"
 
 namespace backsub {
 
@@ -263,8 +263,7 @@ namespace {
 std::size_t modelBytes(const Model& m) {
   std::size_t bytes = sizeof(Model);
   m.forEachStore([&](const auto& s) {
-    bytes += s.params.size() * sizeof(s.params[0]) + s.constants.size() * sizeof(s.constants[0]) +
-             s.lanes.size() * sizeof(double);
+    bytes += s.params.size() * sizeof(s.params[0]) + s.constants.size() * sizeof(s.constants[0]);
   });
   return bytes;
 }
@@ -311,10 +310,10 @@ BatchStats batchRollout(const BatchModel& model, const BatchSettings& settings, 
     throw std::invalid_argument("batchRollout: finalStates and failedStep are required");
   }
   BatchStats stats;
-  const char* simdSource = settings.simd ? "BatchSettings.simd" : "BACKSUB_SIMD";
-  stats.simd = settings.simd ? selectSimdTarget(*settings.simd, simdSource) : selectSimdTarget();
-  if (stats.simd == SimdTarget::kScalar) {  // instances are the lanes: there is no 1-lane kernel
-    throw InputError(std::string(simdSource) + ": the batch rollout runs sse2 or avx2 lanes, not scalar");
+  stats.simd = settings.simd ? selectSimdTarget(*settings.simd, "BatchSettings.simd") : widestSimdTarget();
+  if (!hasSimdKernels(stats.simd)) {  // instances are the lanes: there is no 1-lane kernel
+    throw InputError(std::string("BatchSettings.simd: the batch rollout runs SIMD lanes, not ") +
+                     simdTargetName(stats.simd));
   }
   const std::size_t groups = (model.size() + static_cast<std::size_t>(simdLanes(stats.simd)) - 1) /
                              static_cast<std::size_t>(simdLanes(stats.simd));
@@ -346,7 +345,7 @@ BatchStats batchRollout(const BatchModel& model, const BatchSettings& settings, 
   job.stages = sink.stages();
   job.nextGroup = &nextGroup;
   job.stopped = &stopped;
-  const auto run = stats.simd == SimdTarget::kAvx2 ? &detail::runBatchGroupsAvx2 : &detail::runBatchGroupsSse2;
+  const auto run = detail::kernelsFor(stats.simd).runBatchGroups;
 
   // The first exception of any worker is rethrown here once every worker has stopped.
   std::exception_ptr error;

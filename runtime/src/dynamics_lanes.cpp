@@ -1,46 +1,58 @@
 // The derivative path with SIMD effector lanes: the hub, the Schur complement and the kinematics
 // here (generic code, double), every effector type's terms in the kernel chosen for the target
-// (batch/effector_lanes.h, one copy per instruction set).
+// (simd/effector_lanes.h, one copy per instruction set), reading the workspace's lane storage
+// (simd/lane_storage.h).
 #include <backsub/dynamics.h>
 
 #include <array>
+#include <utility>
 
-#include "batch/kernel.h"
+#include "simd/kernel.h"
+#include "simd/lane_storage.h"
 
 namespace backsub {
 
-namespace {
-struct LaneKernels {
-  void (*sums)(const detail::LaneInput&, double*);
-  void (*accelerations)(const detail::LaneInput&, const double*, double*);
-};
-
-LaneKernels kernelsFor(SimdTarget target) {
-  if (target == SimdTarget::kAvx2) {
-    return {&detail::effectorLaneSumsAvx2, &detail::effectorLaneAccelerationsAvx2};
-  }
-  return {&detail::effectorLaneSumsSse2, &detail::effectorLaneAccelerationsSse2};
+namespace detail {
+EffectorLanesHandle::EffectorLanesHandle() = default;
+EffectorLanesHandle::EffectorLanesHandle(const Model& model) : p_(new EffectorLanes(model)) {}
+EffectorLanesHandle::EffectorLanesHandle(const EffectorLanesHandle& other)
+    : p_(other.p_ ? new EffectorLanes(*other.p_) : nullptr) {}
+EffectorLanesHandle::EffectorLanesHandle(EffectorLanesHandle&& other) noexcept : p_(other.p_) {
+  other.p_ = nullptr;
 }
+EffectorLanesHandle& EffectorLanesHandle::operator=(EffectorLanesHandle other) noexcept {
+  std::swap(p_, other.p_);
+  return *this;
+}
+EffectorLanesHandle::~EffectorLanesHandle() { delete p_; }
+}  // namespace detail
 
-// Scalars per effector in each type's lane groups, computed once (the derivative path asks per call).
-struct LaneShape {
-  std::size_t entries = 0, paramEntries = 0;
-};
-const std::array<LaneShape, StateLayout::kNumBlocks> kLaneShapes = [] {
-  std::array<LaneShape, StateLayout::kNumBlocks> shapes;
-  forEachEffectorType([&](auto tag) {
-    using Tag = decltype(tag);
-    shapes[detail::blockOf<Tag::template Type>()] = {detail::laneScalars<Tag::template Type>(),
-                                                     detail::laneParamScalars<Tag::template Type>()};
-  });
-  return shapes;
-}();
-
+namespace {
 // The kernels sum A's and D's upper triangles and B (kernel.h): the other entries follow.
 void mirrorSummedEntries(detail::HubSums<double>* s) {
   s->A.triangularView<Eigen::StrictlyLower>() = s->A.transpose();
   s->D.triangularView<Eigen::StrictlyLower>() = s->D.transpose();
   s->C = s->B.transpose();
+}
+
+// Writes u's actuator entries into their lanes (the scalar path's applyInputs, for the lanes).
+void applyLaneInputs(const Model& model, detail::EffectorLanes& lanes, const Eigen::VectorXd& u) {
+  const InputLayout& L = model.inputs();
+  forEachEffectorType([&](auto tag) {
+    using Tag = decltype(tag);
+    constexpr int b = detail::blockOf<Tag::template Type>();
+    if (L.perEffector(b) == 0) return;
+    const std::vector<detail::ActuatorScalar>& act = detail::actuatorScalars(b);
+    const detail::LaneBlock& blk = lanes.blocks[b];
+    double* groups = lanes.groups[b].data();
+    for (std::size_t i = 0; i < blk.count; ++i) {
+      double* group = groups + (i / detail::kLaneGroup) * blk.entries * detail::kLaneGroup;
+      const Eigen::Index first = L.offset(b, i);
+      for (std::size_t k = 0; k < act.size(); ++k) {
+        group[act[k].laneEntry * detail::kLaneGroup + i % detail::kLaneGroup] = u(first + static_cast<Eigen::Index>(k));
+      }
+    }
+  });
 }
 }  // namespace
 
@@ -51,9 +63,11 @@ void accelerations(const Model& model, Workspace& ws, const Eigen::VectorXd& x, 
   if (target == SimdTarget::kScalar || model.layout().numCoordinates() == 0) {
     return accelerations(model, ws, x, u);
   }
+  const detail::SimdKernels& kernels = detail::kernelsFor(target);
   detail::checkWorkspace(model, ws, x);
   detail::checkInputSize(model, u.size());
-  detail::applyInputs(model, ws.inputs, u);
+  detail::EffectorLanes& lanes = *ws.lanes.get();
+  applyLaneInputs(model, lanes, u);
 
   // The hub's own terms and the loads, then every effector's from the kernel.
   const auto& hub = model.store<gen::Hub>();
@@ -69,32 +83,16 @@ void accelerations(const Model& model, Workspace& ws, const Eigen::VectorXd& x, 
   sum.vecTrans = u.segment<3>(InputLayout::kForce) + hubTerms.vecTrans;
   sum.vecRot = u.segment<3>(InputLayout::kTorque) + hubTerms.vecRot;
 
-  std::array<detail::LaneBlock, StateLayout::kNumBlocks> blocks;
-  forEachEffectorType([&](auto tag) {
-    using Tag = decltype(tag);
-    constexpr int b = detail::blockOf<Tag::template Type>();
-    const auto& store = model.store<Tag::template Type>();
-    detail::LaneBlock& blk = blocks[b];
-    blk.lanes = ws.inputs.lanesOf(store);
-    blk.entries = kLaneShapes[b].entries;
-    blk.paramEntries = kLaneShapes[b].paramEntries;
-    blk.count = store.params.size();
-    blk.state = model.layout().coordinates(b, 0);
-    blk.acceleration = model.layout().accelerationIndex(b, 0);
-    blk.terms = ws.laneTerms.data() + ws.laneTermsOffset[b];
-  });
-  const detail::LaneInput in{x.data(), blocks.data()};
-  const LaneKernels kernels = kernelsFor(target);
-
+  const detail::LaneInput in{x.data(), lanes.blocks.data()};
   std::array<double, detail::kHubSumEntries> sums;
   detail::forEachSummedEntry(sum, [&](const double& v, int i) { sums[static_cast<std::size_t>(i)] = v; });
-  kernels.sums(in, sums.data());
+  kernels.effectorLaneSums(in, sums.data());
   detail::forEachSummedEntry(sum, [&](double& v, int i) { v = sums[static_cast<std::size_t>(i)]; });
   mirrorSummedEntries(&sum);
 
   const Eigen::Matrix<double, 6, 1> hubAcc = detail::solveHub(sum);
   ws.acc.head<6>() = hubAcc;
-  kernels.accelerations(in, hubAcc.data(), ws.acc.data());
+  kernels.effectorLaneAccelerations(in, hubAcc.data(), ws.acc.data());
   detail::toInertialHubAcceleration(model, x, &ws.acc);
 }
 

@@ -20,7 +20,7 @@ DenseSolver denseSolver(Method method) {
 
 Evaluator::Evaluator(const Model& model, Method method)
     : Evaluator(model, method,
-                method == Method::kBackSubstitution ? selectSimdTarget() : SimdTarget::kScalar) {}
+                method == Method::kBackSubstitution ? widestSimdTarget() : SimdTarget::kScalar) {}
 
 Evaluator::Evaluator(const Model& model, Method method, SimdTarget simd)
     : model_(&model),

@@ -6,8 +6,8 @@ namespace backsub {
 namespace detail {
 namespace {
 
-// The lane entry of every actuator scalar: its position among visitLaneScalars' scalars, found by
-// address on a default Params (the parameters come first in the lanes).
+// The lane entry of every actuator scalar: its position among visitParamScalars' scalars, found by
+// address on a default Params (the parameters come first in a lane group, simd/lane_storage.h).
 template <template <typename> class T>
 std::vector<ActuatorScalar> actuatorScalarsOf() {
   using Type = T<double>;

@@ -422,6 +422,10 @@ std::vector<UsageCase> usageCases() {
       {"MethodTwice", {"derivatives", "@GOOD@", "--method", "lu", "--method", "ldlt"},
        "--method given twice"},
       {"JsonTwice", {"simulate", "@GOOD@", "--json", "--json"}, "--json given twice"},
+      {"BadSimd", {"simulate", "@GOOD@", "--simd", "neon", "--out", "@DIR@/out.csv"},
+       "--simd: must be scalar, sse2 or avx2, is 'neon'"},
+      {"BadSimdDerivatives", {"derivatives", "@GOOD@", "--simd", "avx"}, "--simd: must be scalar, sse2 or avx2"},
+      {"ValidateTakesNoSimd", {"validate", "@GOOD@", "--simd", "sse2"}, "unknown option '--simd'"},
   };
 }
 

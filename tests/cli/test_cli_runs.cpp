@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <backsub/generated/registry.h>
 #include <sstream>
@@ -248,6 +249,31 @@ TEST(Derivatives, ShapeAndAgreementOfEveryMethod) {
                    ref["linear_spring_mass_dampers"][i]["rho_ddot"].get<double>()) << method;
     }
   }
+}
+
+// --simd, else BACKSUB_SIMD, picks back-substitution's instruction set (read by the CLI, not the
+// library): the same derivative to rounding on every path, and the option wins over the variable.
+TEST(Derivatives, SimdOptionAndVariableChooseThePath) {
+  const TempDir dir;
+  writeFile(dir.file("s.json"), goodScenario().dump());
+  const RunResult scalar = runBacksub({"derivatives", dir.file("s.json"), "--simd", "scalar"});
+  const RunResult sse2 = runBacksub({"derivatives", dir.file("s.json"), "--simd", "sse2"});
+  expectSuccess(scalar);
+  expectSuccess(sse2);
+  const json a = parseJson(scalar.out), b = parseJson(sse2.out);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(a["hub"]["omegaDot_BN_B"][i].get<double>(), b["hub"]["omegaDot_BN_B"][i].get<double>(), 1e-12);
+  }
+  expectSuccess(runBacksub({"simulate", dir.file("s.json"), "--simd", "scalar", "--json"}));
+
+  setenv("BACKSUB_SIMD", "neon", 1);
+  const RunResult bad = runBacksub({"simulate", dir.file("s.json")});
+  const RunResult forced = runBacksub({"derivatives", dir.file("s.json"), "--simd", "scalar"});
+  unsetenv("BACKSUB_SIMD");
+  EXPECT_EQ(bad.exitCode, 2) << bad.err;
+  EXPECT_NE(bad.err.find("BACKSUB_SIMD: must be scalar, sse2 or avx2, is 'neon'"), std::string::npos) << bad.err;
+  expectSuccess(forced);
+  EXPECT_EQ(forced.out, scalar.out);
 }
 
 TEST(Derivatives, RigidHubMatchesEulerEquationsAndListsEmptyTypes) {

@@ -30,7 +30,7 @@ backsub_runtime_test(runtime_tests
   test_effector_lanes.cpp
   # Failure messages name methods as the command line does.
   ${PROJECT_SOURCE_DIR}/apps/method_names.cpp)
-# test_effector_lanes.cpp calls the kernels' sine and cosine (runtime/src/batch/kernel.h).
+# test_effector_lanes.cpp reads the kernel tables (runtime/src/simd/kernel.h).
 target_include_directories(runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/runtime/src)
 find_package(Threads REQUIRED)
 target_link_libraries(runtime_tests PRIVATE Threads::Threads)
@@ -44,10 +44,13 @@ backsub_runtime_test(linearize_tests test_linearize.cpp test_inputs.cpp test_con
   test_batch_metrics.cpp)
 target_compile_definitions(linearize_tests PRIVATE BACKSUB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# The AVX2 kernel object shares no AVX code with generic files (docs/simd-dispatch.md).
-add_test(NAME runtime.batch_kernel_isolation
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_kernel_isolation.sh
-                 $<TARGET_OBJECTS:backsub_batch_avx2> backsub_xsimd_avx2)
+# Every kernel object shares no VEX-encoded (AVX) code with generic files (docs/simd-dispatch.md).
+get_property(_simd_kernel_targets GLOBAL PROPERTY BACKSUB_SIMD_KERNEL_TARGETS)
+foreach(arch ${_simd_kernel_targets})
+  add_test(NAME runtime.simd_kernel_isolation_${arch}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_kernel_isolation.sh
+                   $<TARGET_OBJECTS:backsub_simd_${arch}> backsub_xsimd_${arch})
+endforeach()
 
 # The scenario loader, validator, writer and their documentation, in process.
 add_executable(backsub_scenario_tests test_scenario_loader.cpp test_scenario_generic.cpp
@@ -69,8 +72,9 @@ gtest_discover_tests(backsub_scenario_tests TEST_PREFIX "scenario." PROPERTIES T
 
 
 # The equivalence suite on every SIMD path of the derivative path, forced through BACKSUB_SIMD
-# (docs/simd-dispatch.md); a path this CPU cannot run is reported as skipped.
-foreach(target scalar sse2 avx2)
+# (docs/simd-dispatch.md; test_equivalence.cpp reads it); a path this CPU cannot run is reported
+# as skipped. The targets are runtime/CMakeLists.txt's kernels and the scalar template.
+foreach(target scalar ${_simd_kernel_targets})
   add_test(NAME runtime.equivalence_on_${target}
            COMMAND runtime_tests --gtest_filter=Equivalence.*:MassMatrix.*:EffectorLanes.*)
   set_tests_properties(runtime.equivalence_on_${target} PROPERTIES

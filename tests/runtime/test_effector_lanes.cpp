@@ -6,13 +6,15 @@
 #include <cstdlib>
 #include <iostream>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <backsub/backsub.h>
 #include <backsub/errors.h>
 
-#include "batch/kernel.h"
+#include "simd/kernel.h"
+#include "simd/lane_storage.h"
 #include "effector_cases.h"
 #include "random_system.h"
 
@@ -20,8 +22,6 @@ namespace backsub {
 namespace {
 
 using namespace testsupport;
-
-constexpr SimdTarget kTargets[] = {SimdTarget::kScalar, SimdTarget::kSse2, SimdTarget::kAvx2};
 
 void skipUnlessSupported(SimdTarget t) {
   if (!cpuSupports(t)) GTEST_SKIP() << "this CPU does not run " << simdTargetName(t);
@@ -33,7 +33,7 @@ double relativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 }
 
 class EffectorLanes : public ::testing::TestWithParam<SimdTarget> {};
-INSTANTIATE_TEST_SUITE_P(, EffectorLanes, ::testing::ValuesIn(kTargets),
+INSTANTIATE_TEST_SUITE_P(, EffectorLanes, ::testing::ValuesIn(simdTargets()),
                          [](const auto& info) { return std::string(simdTargetName(info.param)); });
 
 // Every count from 0 to 9 of every type: full lane groups, partial ones of every width, none.
@@ -76,28 +76,95 @@ TEST_P(EffectorLanes, DerivativesCarryTheSameAccelerations) {
   EXPECT_LT(relativeDifference(lanes, scalar), 1e-13);
 }
 
-TEST(EffectorLanesSelection, BackSubstitutionDefaultsToTheWidestTargetUnlessForced) {
+TEST(EffectorLanesSelection, BackSubstitutionDefaultsToTheWidestTarget) {
   Rng rng(1);
   const Model sc = randomSpacecraft(rng, countsOfEach(1));
-  const char* before = std::getenv("BACKSUB_SIMD");
-  const std::string saved = before ? before : "";
-  unsetenv("BACKSUB_SIMD");
-  const SimdTarget widest = cpuSupports(SimdTarget::kAvx2) ? SimdTarget::kAvx2 : SimdTarget::kSse2;
-  EXPECT_EQ(Evaluator(sc).simd(), widest);
+  EXPECT_EQ(Evaluator(sc).simd(), widestSimdTarget());
   EXPECT_EQ(Evaluator(sc, Method::kLDLT).simd(), SimdTarget::kScalar);
-  setenv("BACKSUB_SIMD", "scalar", 1);
-  EXPECT_EQ(Evaluator(sc).simd(), SimdTarget::kScalar);
-  setenv("BACKSUB_SIMD", "neon", 1);
+  EXPECT_EQ(Evaluator(sc, Method::kBackSubstitution, SimdTarget::kScalar).simd(), SimdTarget::kScalar);
+  EXPECT_TRUE(cpuSupports(widestSimdTarget()));
+  for (const SimdTarget t : simdTargets()) {
+    if (cpuSupports(t)) {
+      EXPECT_GE(simdLanes(widestSimdTarget()), simdLanes(t)) << simdTargetName(t);
+    }
+  }
+}
+
+// The library reads no environment: the edges pass BACKSUB_SIMD's value to simdTargetFromVariable.
+TEST(EffectorLanesSelection, TheVariablesValueIsParsedNamingIt) {
+  EXPECT_FALSE(simdTargetFromVariable(nullptr).has_value());
+  EXPECT_FALSE(simdTargetFromVariable("").has_value());
+  EXPECT_EQ(simdTargetFromVariable("scalar"), SimdTarget::kScalar);
   try {
-    Evaluator e(sc);
+    simdTargetFromVariable("neon");
     ADD_FAILURE() << "BACKSUB_SIMD=neon was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("BACKSUB_SIMD"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()), "BACKSUB_SIMD: must be scalar, sse2 or avx2, is 'neon'");
   }
-  if (before) {
-    setenv("BACKSUB_SIMD", saved.c_str(), 1);
-  } else {
-    unsetenv("BACKSUB_SIMD");
+  try {
+    simdTargetFromVariable("scalar", /*kernelsOnly=*/true);
+    ADD_FAILURE() << "scalar was accepted where kernels are needed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "BACKSUB_SIMD: must be sse2 or avx2, is 'scalar'");
+  }
+}
+
+// What keeps a target from being half-added (docs/simd-dispatch.md, "Adding a target"): every
+// target in simd.cpp's table has a name that parses back to it, and every one with SIMD kernels
+// (all but scalar) a complete kernel table whose register width is the target's lanes, fitting
+// the lane groups; the lookup throws, naming the target, where there are none.
+TEST(SimdTargets, EveryTargetIsWhole) {
+  ASSERT_FALSE(simdTargets().empty());
+  EXPECT_EQ(simdTargets().front(), SimdTarget::kScalar);
+  for (std::size_t i = 0; i < simdTargets().size(); ++i) {
+    const SimdTarget t = simdTargets()[i];
+    const std::string name = simdTargetName(t);
+    SimdTarget parsed;
+    ASSERT_TRUE(parseSimdTargetName(name, &parsed)) << name;
+    EXPECT_EQ(parsed, t) << name;
+    EXPECT_EQ(parseSimdTarget(name, "test"), t);
+    if (i > 0) {
+      EXPECT_GT(simdLanes(t), simdLanes(simdTargets()[i - 1])) << name << ": narrowest first";
+    }
+    if (t == SimdTarget::kScalar) {
+      EXPECT_FALSE(hasSimdKernels(t));
+      EXPECT_EQ(simdLanes(t), 1);
+      continue;
+    }
+    ASSERT_TRUE(hasSimdKernels(t)) << name << " has no kernel table";
+    const detail::SimdKernels& k = detail::kernelsFor(t);
+    EXPECT_NE(k.runBatchGroups, nullptr) << name;
+    EXPECT_NE(k.effectorLaneSums, nullptr) << name;
+    EXPECT_NE(k.effectorLaneAccelerations, nullptr) << name;
+    EXPECT_NE(k.laneSinCos, nullptr) << name;
+    EXPECT_EQ(k.lanes, simdLanes(t)) << name;
+    EXPECT_EQ(detail::kLaneGroup % static_cast<std::size_t>(k.lanes), 0u) << name << ": a lane group holds whole registers";
+  }
+  try {
+    detail::kernelsFor(SimdTarget::kScalar);
+    ADD_FAILURE() << "kernelsFor(kScalar) returned a table";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("scalar"), std::string::npos) << e.what();
+  }
+  // An enumerator without a row in the table is refused, not run as another target.
+  EXPECT_THROW(simdTargetName(static_cast<SimdTarget>(simdTargets().size())), std::logic_error);
+  EXPECT_THROW(cpuSupports(static_cast<SimdTarget>(simdTargets().size())), std::logic_error);
+}
+
+// Every target is usable through the public API: the derivative path and the batch rollout take
+// it or, for a target this CPU lacks, refuse it naming the CPU.
+TEST(SimdTargets, EveryTargetRunsOrIsRefusedByName) {
+  Rng rng(3);
+  const Model sc = randomSpacecraft(rng, countsOfEach(2));
+  const Eigen::VectorXd x = randomState(sc, rng);
+  for (const SimdTarget t : simdTargets()) {
+    Workspace ws(sc);
+    if (!cpuSupports(t)) {
+      EXPECT_THROW(accelerations(sc, ws, x, t), InputError) << simdTargetName(t);
+      continue;
+    }
+    accelerations(sc, ws, x, t);
+    EXPECT_TRUE(ws.acc.allFinite()) << simdTargetName(t);
   }
 }
 
@@ -159,19 +226,14 @@ TEST(EffectorLanesSinCos, AreWithinOneUlpOfOneUpTo1e4Radians) {
   const double ulpOfOne = std::numeric_limits<double>::epsilon();
   const SinCosError glibc = sinCosError(&stdSinCos);
   print("std::sin/cos", glibc);
-  struct Kernel {
-    SimdTarget target;
-    void (*f)(const double*, std::size_t, double*, double*);
-  };
-  for (const Kernel k : {Kernel{SimdTarget::kSse2, &detail::laneSinCosSse2},
-                         Kernel{SimdTarget::kAvx2, &detail::laneSinCosAvx2}}) {
-    if (!cpuSupports(k.target)) continue;
-    const SinCosError e = sinCosError(k.f);
-    print(simdTargetName(k.target), e);
-    RecordProperty(std::string(simdTargetName(k.target)) + "_max_abs_error",
+  for (const SimdTarget target : simdTargets()) {
+    if (!hasSimdKernels(target) || !cpuSupports(target)) continue;
+    const SinCosError e = sinCosError(detail::kernelsFor(target).laneSinCos);
+    print(simdTargetName(target), e);
+    RecordProperty(std::string(simdTargetName(target)) + "_max_abs_error",
                    std::to_string(std::max(e.sinAbs, e.cosAbs)));
-    EXPECT_LE(e.sinAbs, ulpOfOne) << simdTargetName(k.target);
-    EXPECT_LE(e.cosAbs, ulpOfOne) << simdTargetName(k.target);
+    EXPECT_LE(e.sinAbs, ulpOfOne) << simdTargetName(target);
+    EXPECT_LE(e.cosAbs, ulpOfOne) << simdTargetName(target);
   }
 }
 

@@ -3,6 +3,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <array>
+#include <cstdlib>
 #include <iostream>
 
 #include <backsub/mrp.h>
@@ -15,6 +16,14 @@ namespace backsub {
 namespace {
 
 using namespace testsupport;
+
+// The back-substitution path under test: runtime.equivalence_on_<target> sets BACKSUB_SIMD
+// (tests/runtime/CMakeLists.txt), read here as the CLI reads it; unset, the widest.
+SimdTarget testedTarget() {
+  static const SimdTarget t =
+      simdTargetFromVariable(std::getenv(kSimdVariable)).value_or(widestSimdTarget());
+  return t;
+}
 
 constexpr std::array<Method, 4> kFullMatrixMethods = {
     Method::kHouseholderQR, Method::kColPivHouseholderQR, Method::kPartialPivLU, Method::kLDLT};
@@ -42,7 +51,7 @@ TEST_P(Equivalence, BackSubstitutionMatchesEveryFullMatrixSolver) {
     for (const double rateScale : {0.01, 1.0, 10.0}) {
       const Eigen::VectorXd x = randomState(sc, rng, rangesWithRateScale(rateScale));
       Eigen::VectorXd reference;
-      reference = Evaluator(sc, Method::kBackSubstitution).accelerations(x);
+      reference = Evaluator(sc, Method::kBackSubstitution, testedTarget()).accelerations(x);
       ASSERT_TRUE(reference.allFinite());
       for (const Method method : kFullMatrixMethods) {
         Eigen::VectorXd acc;
@@ -68,7 +77,7 @@ TEST_P(Equivalence, DerivativesAgreeAcrossMethods) {
     Eigen::VectorXd x = randomState(sc, rng);
     x.segment<3>(StateLayout::kPosition) = Vec3(7.0e6, -1.0e6, 2.0e5);
     Eigen::VectorXd reference;
-    Evaluator(sc).derivatives(x, &reference);
+    Evaluator(sc, Method::kBackSubstitution, testedTarget()).derivatives(x, &reference);
     for (const Method method : kFullMatrixMethods) {
       Eigen::VectorXd xDot;
       Evaluator(sc, method).derivatives(x, &xDot);

@@ -99,8 +99,8 @@ TEST(Inputs, DerivativesAtUEqualTheModelBuiltWithU) {
     derivatives(sc, ws, x, u, &got);
     derivatives(rebuilt, wsRebuilt, x, &want);
     EXPECT_EQ(got, want) << "scalar template, seed " << seed;
-    for (const SimdTarget target : {SimdTarget::kSse2, SimdTarget::kAvx2}) {
-      if (!cpuSupports(target)) continue;
+    for (const SimdTarget target : simdTargets()) {
+      if (!hasSimdKernels(target) || !cpuSupports(target)) continue;
       derivatives(sc, ws, x, u, &got, target);
       derivatives(rebuilt, wsRebuilt, x, &want, target);
       EXPECT_EQ(got, want) << simdTargetName(target) << ", seed " << seed;
@@ -129,8 +129,8 @@ TEST(Inputs, FullMatrixMethodsAgreeWithBackSubstitutionAtRandomInputs) {
     derivatives(sc, ws, x, u, &reference);
     const double scale = reference.lpNorm<Eigen::Infinity>();
     ASSERT_GT(scale, 0);
-    for (const SimdTarget target : {SimdTarget::kSse2, SimdTarget::kAvx2}) {
-      if (!cpuSupports(target)) continue;
+    for (const SimdTarget target : simdTargets()) {
+      if (!hasSimdKernels(target) || !cpuSupports(target)) continue;
       Eigen::VectorXd lanes;
       derivatives(sc, ws, x, u, &lanes, target);
       EXPECT_LE((lanes - reference).lpNorm<Eigen::Infinity>(), 1e-10 * scale) << simdTargetName(target);

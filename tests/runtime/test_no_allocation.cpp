@@ -151,8 +151,8 @@ TEST(NoAllocation, EffectorLaneDerivativeCalls) {
   Eigen::VectorXd x = plausibleState(sc, 4);
   x.segment<3>(StateLayout::kPosition) = Vec3(7000e3, 0, 0);
   Eigen::VectorXd xDot(x.size());
-  for (const SimdTarget target : {SimdTarget::kSse2, SimdTarget::kAvx2}) {
-    if (!cpuSupports(target)) continue;
+  for (const SimdTarget target : simdTargets()) {
+    if (!hasSimdKernels(target) || !cpuSupports(target)) continue;
     double checksum = 0;
     Workspace ws(sc);
     const Counts before = now();
@@ -194,8 +194,8 @@ TEST(NoAllocation, InputsSteppingAndFeedback) {
     u(i % u.size()) += 1e-3;
     derivatives(sc, ws, x, u, &xDot);
     checksum += xDot(xDot.size() - 1);
-    for (const SimdTarget target : {SimdTarget::kSse2, SimdTarget::kAvx2}) {
-      if (!cpuSupports(target)) continue;
+    for (const SimdTarget target : simdTargets()) {
+      if (!hasSimdKernels(target) || !cpuSupports(target)) continue;
       derivatives(sc, ws, x, u, &xDot, target);
       checksum += xDot(xDot.size() - 1);
     }

@@ -61,7 +61,7 @@ struct BatchSettings {
   double duration = 0;
   int outputEvery = 1;     // outputs at t = 0, every outputEvery-th step and at the end
   unsigned threads = 0;    // 0: every core (std::thread::hardware_concurrency())
-  std::optional<SimdTarget> simd;  // empty: selectSimdTarget() (BACKSUB_SIMD or the widest)
+  std::optional<SimdTarget> simd;  // empty: the widest this CPU runs
   const volatile std::sig_atomic_t* stopRequested = nullptr;  // read before every step
   // Requirement metrics of every instance, accumulated at every step (metrics.h; checked by
   // batchRollout against the structure, naming "metrics[k]").

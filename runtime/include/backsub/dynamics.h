@@ -32,12 +32,24 @@ struct Lanes {
   static bool notPositive(const Scalar& r) { return !(r > Scalar(0)); }  // NaN included
 };
 
-// Doubles of a workspace's lane scratch for `count` effectors of `numCoords` coordinates: ab and c
-// (7 numCoords values) per lane, in whole lane groups.
-inline std::size_t laneTermsSize(std::size_t count, int numCoords) {
-  const std::size_t groups = (count + kLaneGroup - 1) / kLaneGroup;
-  return groups * kLaneGroup * 7 * static_cast<std::size_t>(numCoords);
-}
+// A workspace's SIMD effector lanes: the parameters packed as the kernels read them, and their
+// scratch (runtime/src/simd/lane_storage.h; private to the SIMD code). Built with the workspace,
+// copied with it. Every member is defined in the library's generic code, not inline, so that no
+// copy of one is compiled with a SIMD kernel's flags (docs/simd-dispatch.md, rule 1).
+struct EffectorLanes;
+class EffectorLanesHandle {
+ public:
+  EffectorLanesHandle();
+  explicit EffectorLanesHandle(const ModelTpl<double>& model);
+  EffectorLanesHandle(const EffectorLanesHandle& other);
+  EffectorLanesHandle(EffectorLanesHandle&& other) noexcept;
+  EffectorLanesHandle& operator=(EffectorLanesHandle other) noexcept;
+  ~EffectorLanesHandle();
+  EffectorLanes* get() const { return p_; }
+
+ private:
+  EffectorLanes* p_ = nullptr;
+};
 
 template <typename Scalar, typename List>
 struct TermsTuple;
@@ -49,8 +61,9 @@ struct TermsTuple<Scalar, gen::EffectorTypeList<Ts...>> {
 }  // namespace detail
 
 // Per-caller scratch space of the derivative path: size it once from the model, then every call
-// is free of heap allocation. One per thread; of the model's data it holds only the copy of the
-// effectors' parameters that the inputs u are written into (detail/input_params.h).
+// is free of heap allocation. One per thread; of the model's data it holds only the copies of the
+// effectors' parameters that the inputs u are written into (detail/input_params.h, and the SIMD
+// lanes'), so it serves the model it was sized from (or an equal copy of it).
 template <typename Scalar>
 struct WorkspaceTpl {
   explicit WorkspaceTpl(const ModelTpl<Scalar>& model);
@@ -59,9 +72,8 @@ struct WorkspaceTpl {
   VectorX<Scalar> acc;
   // Every body's back-substitution terms, by StateLayout block (the hub's first).
   typename detail::TermsTuple<Scalar, gen::EffectorTypes>::type backSub;
-  // The SIMD lanes' ab and c (double workspaces only): block b's from laneTermsOffset[b].
-  std::vector<Scalar> laneTerms;
-  std::array<std::size_t, StateLayout::kNumBlocks> laneTermsOffset{};
+  // The SIMD effector lanes (double workspaces only).
+  detail::EffectorLanesHandle lanes;
   // The parameters the generated functions read, with the actuator entries of the last call's u.
   detail::InputParams<Scalar> inputs;
 };

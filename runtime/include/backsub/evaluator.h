@@ -17,8 +17,8 @@ enum class Method { kBackSubstitution, kHouseholderQR, kColPivHouseholderQR, kPa
 class Evaluator {
  public:
   // Keeps a reference to `model`, which must outlive the evaluator. Back-substitution runs on
-  // the SIMD target selectSimdTarget() picks (BACKSUB_SIMD, else the widest this CPU runs), or on
-  // the one given (InputError when this CPU cannot run it).
+  // the widest SIMD target this CPU runs, or on the one given (InputError when this CPU cannot
+  // run it); the dense methods ignore `simd`.
   explicit Evaluator(const Model& model, Method method = Method::kBackSubstitution);
   Evaluator(const Model& model, Method method, SimdTarget simd);
 

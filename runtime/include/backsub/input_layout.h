@@ -58,7 +58,7 @@ void forEachActuatorScalar(P& params, F&& f) {
 // One actuator scalar of a generated type.
 struct ActuatorScalar {
   std::string name;        // "motor_torque", "gimbal_torque", a vector's "name[k]"
-  std::size_t laneEntry;   // its index among the type's lane scalars (visitLaneScalars order)
+  std::size_t laneEntry;   // its index in visitParamScalars order: its entry in a SIMD lane group
 };
 // Every actuator scalar of the type in block b (none for the hub), in input order.
 const std::vector<ActuatorScalar>& actuatorScalars(int block);

@@ -10,7 +10,6 @@
 #include <tuple>
 #include <type_traits>
 #include <utility>
-#include <new>
 #include <vector>
 
 #include <backsub/generated/registry.h>
@@ -37,25 +36,6 @@ struct EffectorTypeLoop<gen::EffectorTypeList<Ts...>> {
   }
 };
 
-// Effectors per structure-of-arrays group: the doubles of the widest SIMD target (AVX2).
-inline constexpr std::size_t kLaneGroup = 4;
-inline constexpr std::size_t kLaneAlignment = 64;  // a cache line; a multiple of every register
-
-// Allocates at kLaneAlignment, so that a lane group can be read as batches in place.
-template <typename T>
-struct LaneAllocator {
-  using value_type = T;
-  LaneAllocator() = default;
-  template <typename U>
-  LaneAllocator(const LaneAllocator<U>&) {}
-  T* allocate(std::size_t n) {
-    return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(kLaneAlignment)));
-  }
-  void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(kLaneAlignment)); }
-  friend bool operator==(const LaneAllocator&, const LaneAllocator&) { return true; }
-  friend bool operator!=(const LaneAllocator&, const LaneAllocator&) { return false; }
-};
-
 // The parameters and constants of every body of one generated type (the hub's store has one).
 template <typename Scalar, template <typename> class T>
 struct TypeStore {
@@ -64,16 +44,11 @@ struct TypeStore {
   static constexpr int kBlock = blockOf<T>();  // in StateLayout::blocks()
   std::vector<typename Type::Params> params;
   std::vector<typename Type::Constants> constants;  // Type::precompute(params[i])
-  // The same values structure-of-arrays for the SIMD lanes (double models only): groups of
-  // kLaneGroup effectors, each group every laneScalars() entry in turn, kLaneGroup lanes per
-  // entry. A group's unused lanes hold copies of its first effector (valid values, results unused).
-  // A group is then, byte for byte, the Params and Constants of Type over 4-lane batches.
-  std::vector<Scalar, LaneAllocator<Scalar>> lanes;
 };
 
 // Calls f(scalar) for every scalar of a generated type's parameters (const or not), in
 // visitParams order, matrices column-major: the flat order of castParams, the batch's rows and
-// the lanes. Type is e.g. gen::HingedRigidBody<double>.
+// the SIMD lanes (runtime/src/simd/lane_storage.h). Type is e.g. gen::HingedRigidBody<double>.
 template <class Type, typename P, class F>
 void visitParamScalars(P& params, F&& f) {
   using S = typename Type::Coords::Scalar;
@@ -84,32 +59,6 @@ void visitParamScalars(P& params, F&& f) {
       for (Eigen::Index i = 0; i < v.size(); ++i) f(v.data()[i]);
     }
   });
-}
-
-// Calls f(scalar) for every scalar a type's generated functions read, in the order of
-// TypeStore::lanes: the parameters (visitParamScalars), then the hoisted constants.
-template <template <typename> class T, typename S, typename P, typename K, class F>
-void visitLaneScalars(P& params, K& constants, F&& f) {
-  visitParamScalars<T<S>>(params, f);
-  for (Eigen::Index i = 0; i < constants.c.size(); ++i) f(constants.c.data()[i]);
-}
-
-// How many scalars visitLaneScalars visits for type T, and how many of them are parameters.
-template <template <typename> class T>
-std::size_t laneScalars() {
-  static const std::size_t n = [] {
-    typename T<double>::Params p;
-    typename T<double>::Constants k;
-    std::size_t count = 0;
-    visitLaneScalars<T, double>(p, k, [&](const double&) { ++count; });
-    return count;
-  }();
-  return n;
-}
-template <template <typename> class T>
-std::size_t laneParamScalars() {
-  return laneScalars<T>() - static_cast<std::size_t>(
-      decltype(std::declval<typename T<double>::Constants>().c)::RowsAtCompileTime);
 }
 
 template <typename Scalar, typename List>
@@ -257,21 +206,6 @@ class ModelTpl {
     s.params.push_back(params);
     s.constants.emplace_back();
     T<Scalar>::precompute(params, &s.constants.back());
-    if constexpr (std::is_same_v<Scalar, double>) {
-      const std::size_t lane = (s.params.size() - 1) % detail::kLaneGroup;
-      const std::size_t entries = detail::laneScalars<T>();
-      if (lane == 0) s.lanes.resize(s.lanes.size() + entries * detail::kLaneGroup);
-      double* group = s.lanes.data() + s.lanes.size() - entries * detail::kLaneGroup;
-      std::size_t e = 0;
-      detail::visitLaneScalars<T, double>(s.params.back(), s.constants.back(), [&](const double& v) {
-        double* entry = group + (e++) * detail::kLaneGroup;
-        if (lane == 0) {
-          for (std::size_t l = 0; l < detail::kLaneGroup; ++l) entry[l] = v;
-        } else {
-          entry[lane] = v;
-        }
-      });
-    }
   }
 
   // u0 gets effector `index`'s actuator values at its offset (types may be added in any order).

@@ -11,16 +11,11 @@ namespace backsub {
 template <typename Scalar>
 WorkspaceTpl<Scalar>::WorkspaceTpl(const ModelTpl<Scalar>& model)
     : acc(VectorX<Scalar>::Zero(model.layout().numAccelerations())), inputs(model) {
-  std::size_t lanes = 0;
   model.forEachStore([&](const auto& s) {
     using Store = std::decay_t<decltype(s)>;
     std::get<Store::kBlock>(backSub).resize(s.params.size());
-    if constexpr (std::is_same_v<Scalar, double>) {
-      laneTermsOffset[Store::kBlock] = lanes;
-      lanes += detail::laneTermsSize(s.params.size(), Store::kN);
-    }
   });
-  laneTerms.resize(lanes);
+  if constexpr (std::is_same_v<Scalar, double>) lanes = detail::EffectorLanesHandle(model);
 }
 
 template <typename Scalar>

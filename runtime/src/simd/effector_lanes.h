@@ -21,6 +21,7 @@
 
 #include "batch_scalar.h"
 #include "kernel.h"
+#include "lane_storage.h"
 
 namespace backsub::detail {
 
@@ -35,7 +36,7 @@ auto liveLanes(std::size_t live) {
   return B::load_unaligned(index.data()) < B(static_cast<double>(live));
 }
 
-// A group of the model's lanes (TypeStore::lanes) is, byte for byte, T's Params then Constants
+// A lane group (EffectorLanes::groups, lane_storage.h) is, byte for byte, T's Params then Constants
 // over 4-lane batches (kLaneAlignment-aligned, members in visitParams order, Eigen matrices
 // column-major): with 4-lane registers they are read in place. The batch's register type is
 // declared may_alias by the compiler's intrinsics headers, so reading doubles through it is
@@ -108,7 +109,7 @@ void typeLaneSums(const LaneInput& in, const LaneBlock& blk, const Eigen::Matrix
       const auto mask = liveLanes<B>(live);
       forEachSummedEntry(t, [&](const B& v, int i) { s[i] += xsimd::select(mask, v, B(-0.0)); });
     }
-    double* out = blk.terms + first * 7 * N;  // this group's ab then c, W lanes per entry
+    double* out = blk.terms + first * kLaneTermsPerCoordinate * N;  // this group's ab then c, W lanes per entry
     for (Eigen::Index i = 0; i < t.ab.size(); ++i) t.ab.data()[i].store_unaligned(out + i * W);
     for (int i = 0; i < N; ++i) t.c(i).store_unaligned(out + (6 * N + i) * W);
   }
@@ -140,7 +141,7 @@ void effectorLaneAccelerations(const LaneInput& in, const double* hubAcc, double
     constexpr int N = Tag::template Type<double>::kNumCoords;
     const LaneBlock& blk = in.blocks[blockOf<Tag::template Type>()];
     for (std::size_t first = 0; first < blk.count; first += W) {
-      const double* terms = blk.terms + first * 7 * N;
+      const double* terms = blk.terms + first * kLaneTermsPerCoordinate * N;
       const std::size_t live = std::min(W, blk.count - first);
       for (int c = 0; c < N; ++c) {
         // ab is N x 6 column-major: entry (c, j) at c + N j.

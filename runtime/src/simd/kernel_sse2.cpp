@@ -1,9 +1,9 @@
 // The SIMD kernels with sse2, in the only file compiled with sse2's flags (runtime/CMakeLists.txt):
 // the batch rollout's lanes (instances, kernel_impl.h) and the derivative path's effector lanes
-// (effector_lanes.h), selected at run time by batch.cpp and dynamics_lanes.cpp
+// (effector_lanes.h), as the kernel table kSse2Kernels that kernelsFor (simd.cpp) returns
 // (docs/simd-dispatch.md).
 #include "effector_lanes.h"
 #include "kernel_impl.h"
 
 BACKSUB_BATCH_ALLOCATION(xsimd::sse2)
-BACKSUB_KERNEL_ENTRY_POINTS(xsimd::sse2, Sse2)
+BACKSUB_KERNEL_TABLE(xsimd::sse2, kSse2Kernels)

@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include <backsub/batch.h>
+#include <backsub/simd.h>
 
 namespace backsub::detail {
 
@@ -60,20 +61,16 @@ struct BatchJob {
   std::atomic<bool>* stopped = nullptr;
 };
 
-// Runs lane groups (instances [g * lanes, (g + 1) * lanes)) until none is left.
-void runBatchGroupsSse2(const BatchJob& job, unsigned worker);
-void runBatchGroupsAvx2(const BatchJob& job, unsigned worker);
-
 // The derivative path's effector lanes (effector_lanes.h): one instance, the effectors of each
 // type evaluated a register's width at a time. One effector type's part, as plain data.
 struct LaneBlock {
-  const double* lanes = nullptr;  // TypeStore::lanes
+  const double* lanes = nullptr;  // the type's lane groups (lane_storage.h)
   std::size_t entries = 0;        // laneScalars() of the type
   std::size_t paramEntries = 0;   // laneParamScalars() of the type
   std::size_t count = 0;          // effectors of this type
   std::ptrdiff_t state = 0;         // state index of the first effector's coordinates
   std::ptrdiff_t acceleration = 0;  // acceleration index of the first effector's first coordinate
-  double* terms = nullptr;  // scratch for ab and c: detail::laneTermsSize(count, numCoords) doubles
+  double* terms = nullptr;  // scratch for ab and c: laneTermsSize(count, numCoords) doubles
 };
 struct LaneInput {
   const double* x = nullptr;  // the state vector
@@ -105,34 +102,41 @@ template <class Terms, class F>
   for (int i = 0; i < 3; ++i) f(t.vecRot(i), k++);
 }
 
-// Phase 1: every effector's terms; adds their contributions to the hub's blocks into `sums`
-// and keeps ab and c in each block's `terms`.
-void effectorLaneSumsSse2(const LaneInput& in, double* sums);
-void effectorLaneSumsAvx2(const LaneInput& in, double* sums);
-// Phase 2: qDDot = ab [rDDot_BN_B; omegaDot_BN_B] + c of every effector, written into acc.
-void effectorLaneAccelerationsSse2(const LaneInput& in, const double* hubAcc, double* acc);
-void effectorLaneAccelerationsAvx2(const LaneInput& in, const double* hubAcc, double* acc);
+// One target's kernels: every entry point the generic code calls, in one table per target,
+// defined in its kernel_<arch>.cpp (BACKSUB_KERNEL_TABLE) and found by kernelsFor.
+struct SimdKernels {
+  int lanes;  // doubles per register: simdLanes() of the target
+  // The batch rollout: runs lane groups (instances [g * lanes, (g + 1) * lanes)) until none is left.
+  void (*runBatchGroups)(const BatchJob& job, unsigned worker);
+  // The effector lanes, phase 1: every effector's terms; adds their contributions to the hub's
+  // blocks into `sums` and keeps ab and c in each block's `terms`.
+  void (*effectorLaneSums)(const LaneInput& in, double* sums);
+  // Phase 2: qDDot = ab [rDDot_BN_B; omegaDot_BN_B] + c of every effector, written into acc.
+  void (*effectorLaneAccelerations)(const LaneInput& in, const double* hubAcc, double* acc);
+  // The kernels' sine and cosine (xsimd's), for their accuracy test: n angles, n a multiple of 4.
+  void (*laneSinCos)(const double* angle, std::size_t n, double* sin, double* cos);
+};
+// The kernels of `target` (simd.cpp's table). Throws InputError naming the target when it has
+// none: kScalar, or a target whose kernel table was not added.
+const SimdKernels& kernelsFor(SimdTarget target);
 
-// The kernels' sine and cosine (xsimd's), for their accuracy test: n angles, n a multiple of 4.
-void laneSinCosSse2(const double* angle, std::size_t n, double* sin, double* cos);
-void laneSinCosAvx2(const double* angle, std::size_t n, double* sin, double* cos);
-
-// Defines the entry points above for one target, in its kernel_<arch>.cpp (after including
-// kernel_impl.h and effector_lanes.h): Suffix is Sse2 or Avx2, ARCH the xsimd architecture.
-#define BACKSUB_KERNEL_ENTRY_POINTS(ARCH, Suffix)                                                 \
+// Defines a target's kernel table `Name` in its kernel_<arch>.cpp (after including kernel_impl.h
+// and effector_lanes.h), ARCH the xsimd architecture.
+#define BACKSUB_KERNEL_TABLE(ARCH, Name)                                                          \
   namespace backsub::detail {                                                                    \
-  void runBatchGroups##Suffix(const BatchJob& job, unsigned worker) {                            \
-    runGroups<xsimd::batch<double, ARCH>>(job, worker);                                          \
-  }                                                                                              \
-  void effectorLaneSums##Suffix(const LaneInput& in, double* sums) {                             \
-    effectorLaneSums<xsimd::batch<double, ARCH>>(in, sums);                                      \
-  }                                                                                              \
-  void effectorLaneAccelerations##Suffix(const LaneInput& in, const double* hubAcc, double* acc) { \
-    effectorLaneAccelerations<xsimd::batch<double, ARCH>>(in, hubAcc, acc);                      \
-  }                                                                                              \
-  void laneSinCos##Suffix(const double* angle, std::size_t n, double* sin, double* cos) {        \
-    laneSinCos<xsimd::batch<double, ARCH>>(angle, n, sin, cos);                                  \
-  }                                                                                              \
+  using Batch##Name = xsimd::batch<double, ARCH>;                                                \
+  extern const SimdKernels Name; /* external linkage: simd.cpp's table points at it */           \
+  const SimdKernels Name = {                                                                     \
+      static_cast<int>(Batch##Name::size),                                                       \
+      [](const BatchJob& job, unsigned worker) { runGroups<Batch##Name>(job, worker); },         \
+      [](const LaneInput& in, double* sums) { effectorLaneSums<Batch##Name>(in, sums); },        \
+      [](const LaneInput& in, const double* hubAcc, double* acc) {                               \
+        effectorLaneAccelerations<Batch##Name>(in, hubAcc, acc);                                 \
+      },                                                                                         \
+      [](const double* angle, std::size_t n, double* sin, double* cos) {                         \
+        laneSinCos<Batch##Name>(angle, n, sin, cos);                                             \
+      },                                                                                         \
+  };                                                                                             \
   }
 
 }  // namespace backsub::detail
