@@ -3,7 +3,7 @@
 #include <backsub/errors.h>
 
 #include <cstddef>
-#include <iterator>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -19,41 +19,37 @@ extern const SimdKernels kAvx2Kernels;
 }  // namespace detail
 
 namespace {
-// The one table of targets: a new target is a row here with its kernel table's declaration above
-// (and its kernel_<arch>.cpp and CMake line; docs/simd-dispatch.md). In enum order, which is
-// narrowest first.
 struct TargetRow {
-  SimdTarget target;
   const char* name;
   bool (*supported)();                  // this CPU and operating system run it
   const detail::SimdKernels* kernels;  // null: no SIMD kernels (the scalar template)
 };
-// GCC's and clang's checks include the operating system's support for the AVX registers.
-constexpr TargetRow kRows[] = {
-    {SimdTarget::kScalar, "scalar", [] { return true; }, nullptr},
-    {SimdTarget::kSse2, "sse2", [] { return true; }, &detail::kSse2Kernels},  // part of x86-64
-    {SimdTarget::kAvx2, "avx2", [] { return __builtin_cpu_supports("avx2") != 0; }, &detail::kAvx2Kernels},
-};
-constexpr bool inEnumOrder() {
-  for (std::size_t i = 0; i < std::size(kRows); ++i) {
-    if (static_cast<std::size_t>(kRows[i].target) != i) return false;
+// The one table of targets: a new target is a case here, with its kernel table's declaration
+// above (and its kernel_<arch>.cpp and CMake line; docs/simd-dispatch.md). A switch, so that an
+// enumerator without its row is a compiler warning (-Wswitch; an error in the project's builds)
+// instead of a target that silently runs as another. nullopt: not an enumerator. GCC's and
+// clang's CPU checks include the operating system's support for the AVX registers.
+std::optional<TargetRow> rowOf(SimdTarget target) {
+  switch (target) {
+    case SimdTarget::kScalar: return TargetRow{"scalar", [] { return true; }, nullptr};
+    case SimdTarget::kSse2: return TargetRow{"sse2", [] { return true; }, &detail::kSse2Kernels};  // part of x86-64
+    case SimdTarget::kAvx2:
+      return TargetRow{"avx2", [] { return __builtin_cpu_supports("avx2") != 0; }, &detail::kAvx2Kernels};
   }
-  return true;
+  return std::nullopt;
 }
-static_assert(inEnumOrder(), "kRows must list the SimdTarget values in enum order");
 
-const TargetRow& row(SimdTarget target) {
-  const auto i = static_cast<std::size_t>(target);
-  if (i >= std::size(kRows)) {
-    throw std::logic_error("SimdTarget " + std::to_string(i) + " has no row in simd.cpp's table");
-  }
-  return kRows[i];
+TargetRow row(SimdTarget target) {
+  if (const std::optional<TargetRow> r = rowOf(target)) return *r;
+  throw std::logic_error("SimdTarget " + std::to_string(static_cast<int>(target)) +
+                         " has no row in simd.cpp's table");
 }
 
 // "sse2 or avx2": the names a message offers.
 std::string names(bool kernelsOnly) {
   std::vector<const char*> list;
-  for (const TargetRow& r : kRows) {
+  for (const SimdTarget t : simdTargets()) {
+    const TargetRow r = row(t);
     if (!kernelsOnly || r.kernels) list.push_back(r.name);
   }
   std::string text;
@@ -65,10 +61,11 @@ std::string names(bool kernelsOnly) {
 }
 }  // namespace
 
+// The enumerators are 0, 1, 2, ... (simd.h), so they are the values with a row, counted up.
 const std::vector<SimdTarget>& simdTargets() {
   static const std::vector<SimdTarget> targets = [] {
     std::vector<SimdTarget> t;
-    for (const TargetRow& r : kRows) t.push_back(r.target);
+    for (int i = 0; rowOf(static_cast<SimdTarget>(i)); ++i) t.push_back(static_cast<SimdTarget>(i));
     return t;
   }();
   return targets;
@@ -77,9 +74,9 @@ const std::vector<SimdTarget>& simdTargets() {
 const char* simdTargetName(SimdTarget target) { return row(target).name; }
 
 bool parseSimdTargetName(std::string_view name, SimdTarget* target) {
-  for (const TargetRow& r : kRows) {
-    if (name == r.name) {
-      *target = r.target;
+  for (const SimdTarget t : simdTargets()) {
+    if (name == row(t).name) {
+      *target = t;
       return true;
     }
   }
@@ -87,7 +84,7 @@ bool parseSimdTargetName(std::string_view name, SimdTarget* target) {
 }
 
 int simdLanes(SimdTarget target) {
-  const TargetRow& r = row(target);
+  const TargetRow r = row(target);
   return r.kernels ? r.kernels->lanes : 1;
 }
 
@@ -96,15 +93,15 @@ bool cpuSupports(SimdTarget target) { return row(target).supported(); }
 bool hasSimdKernels(SimdTarget target) { return row(target).kernels != nullptr; }
 
 const detail::SimdKernels& detail::kernelsFor(SimdTarget target) {
-  const TargetRow& r = row(target);
+  const TargetRow r = row(target);
   if (!r.kernels) throw InputError(std::string("SIMD target ") + r.name + ": it has no SIMD kernels");
   return *r.kernels;
 }
 
 SimdTarget widestSimdTarget() {
   SimdTarget best = SimdTarget::kScalar;
-  for (const TargetRow& r : kRows) {
-    if (r.supported()) best = r.target;
+  for (const SimdTarget t : simdTargets()) {
+    if (cpuSupports(t)) best = t;
   }
   return best;
 }

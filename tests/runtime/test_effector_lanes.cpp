@@ -109,8 +109,9 @@ TEST(EffectorLanesSelection, TheVariablesValueIsParsedNamingIt) {
   }
 }
 
-// What keeps a target from being half-added (docs/simd-dispatch.md, "Adding a target"): every
-// target in simd.cpp's table has a name that parses back to it, and every one with SIMD kernels
+// What keeps a target from being half-added (docs/simd-dispatch.md, "Adding a target"), beside
+// the build (an enumerator without its row in simd.cpp fails -Wswitch): every target in
+// simd.cpp's table has a name that parses back to it, and every one with SIMD kernels
 // (all but scalar) a complete kernel table whose register width is the target's lanes, fitting
 // the lane groups; the lookup throws, naming the target, where there are none.
 TEST(SimdTargets, EveryTargetIsWhole) {

@@ -13,6 +13,7 @@
 
 namespace backsub {
 
+// Numbered 0, 1, 2, ... narrowest first (simdTargets() counts them up through simd.cpp's table).
 enum class SimdTarget {
   kScalar,  // no SIMD kernel: the header-only scalar code (the derivative path only)
   kSse2,  // x86-64 baseline: 2 doubles per register

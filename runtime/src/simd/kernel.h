@@ -121,22 +121,29 @@ struct SimdKernels {
 const SimdKernels& kernelsFor(SimdTarget target);
 
 // Defines a target's kernel table `Name` in its kernel_<arch>.cpp (after including kernel_impl.h
-// and effector_lanes.h), ARCH the xsimd architecture.
+// and effector_lanes.h), ARCH the xsimd architecture. The entry points have internal linkage, so
+// that none is a weak symbol another file could share (rule 1 of docs/simd-dispatch.md).
 #define BACKSUB_KERNEL_TABLE(ARCH, Name)                                                          \
   namespace backsub::detail {                                                                    \
-  using Batch##Name = xsimd::batch<double, ARCH>;                                                \
+  namespace {                                                                                    \
+  using KernelBatch = xsimd::batch<double, ARCH>;                                                \
+  void kernelRunBatchGroups(const BatchJob& job, unsigned worker) {                              \
+    runGroups<KernelBatch>(job, worker);                                                         \
+  }                                                                                              \
+  void kernelEffectorLaneSums(const LaneInput& in, double* sums) {                               \
+    effectorLaneSums<KernelBatch>(in, sums);                                                     \
+  }                                                                                              \
+  void kernelEffectorLaneAccelerations(const LaneInput& in, const double* hubAcc, double* acc) {  \
+    effectorLaneAccelerations<KernelBatch>(in, hubAcc, acc);                                     \
+  }                                                                                              \
+  void kernelLaneSinCos(const double* angle, std::size_t n, double* sin, double* cos) {          \
+    laneSinCos<KernelBatch>(angle, n, sin, cos);                                                 \
+  }                                                                                              \
+  }                                                                                              \
   extern const SimdKernels Name; /* external linkage: simd.cpp's table points at it */           \
-  const SimdKernels Name = {                                                                     \
-      static_cast<int>(Batch##Name::size),                                                       \
-      [](const BatchJob& job, unsigned worker) { runGroups<Batch##Name>(job, worker); },         \
-      [](const LaneInput& in, double* sums) { effectorLaneSums<Batch##Name>(in, sums); },        \
-      [](const LaneInput& in, const double* hubAcc, double* acc) {                               \
-        effectorLaneAccelerations<Batch##Name>(in, hubAcc, acc);                                 \
-      },                                                                                         \
-      [](const double* angle, std::size_t n, double* sin, double* cos) {                         \
-        laneSinCos<Batch##Name>(angle, n, sin, cos);                                             \
-      },                                                                                         \
-  };                                                                                             \
+  const SimdKernels Name = {static_cast<int>(KernelBatch::size), &kernelRunBatchGroups,          \
+                            &kernelEffectorLaneSums, &kernelEffectorLaneAccelerations,           \
+                            &kernelLaneSinCos};                                                  \
   }
 
 }  // namespace backsub::detail
