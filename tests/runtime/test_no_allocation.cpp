@@ -189,12 +189,13 @@ TEST(NoAllocation, InputsSteppingAndFeedback) {
   Eigen::VectorXd xDot(x.size());
   Workspace ws(sc);
   double checksum = 0;
+  const std::vector<SimdTarget>& targets = simdTargets();  // built on its first call
   Counts before = now();
   for (int i = 0; i < 10000; ++i) {
     u(i % u.size()) += 1e-3;
     derivatives(sc, ws, x, u, &xDot);
     checksum += xDot(xDot.size() - 1);
-    for (const SimdTarget target : simdTargets()) {
+    for (const SimdTarget target : targets) {
       if (!hasSimdKernels(target) || !cpuSupports(target)) continue;
       derivatives(sc, ws, x, u, &xDot, target);
       checksum += xDot(xDot.size() - 1);
