@@ -118,11 +118,7 @@ int runBatch(const Options& o) {
   refuseOverlappingFiles({{"--out", o.outPath}},
                          {{"the scenario", o.scenarioPath}, {"--overrides", o.overridesPath}});
   settings.threads = o.threads;
-  if (!o.simd.empty()) {
-    SimdTarget t;
-    if (!parseSimdTargetName(o.simd, &t) || t == SimdTarget::kScalar) throw UsageError("--simd: must be sse2 or avx2, is '" + o.simd + "'");
-    settings.simd = selectSimdTarget(t, "--simd");
-  }
+  settings.simd = simdTarget(o, /*kernelsOnly=*/true);
   // Refuse what cannot fit at once.
   const Model nominalModel = buildModel(input.scenario);
   const std::size_t limit = maxResultBytes();

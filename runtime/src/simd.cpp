@@ -2,27 +2,80 @@
 
 #include <backsub/errors.h>
 
-#include <cstdlib>
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "simd/kernel.h"
 
 namespace backsub {
 
-namespace {
-constexpr SimdTarget kTargets[] = {SimdTarget::kScalar, SimdTarget::kSse2, SimdTarget::kAvx2};  // narrowest first
-}  // namespace
+namespace detail {
+// Each defined by its kernel_<arch>.cpp (BACKSUB_KERNEL_TABLE).
+extern const SimdKernels kSse2Kernels;
+extern const SimdKernels kAvx2Kernels;
+}  // namespace detail
 
-const char* simdTargetName(SimdTarget target) {
+namespace {
+struct TargetRow {
+  const char* name;
+  bool (*supported)();                  // this CPU and operating system run it
+  const detail::SimdKernels* kernels;  // null: no SIMD kernels (the scalar template)
+};
+// The one table of targets: a new target is a case here, with its kernel table's declaration
+// above (and its kernel_<arch>.cpp and CMake line; docs/simd-dispatch.md). A switch, so that an
+// enumerator without its row is a compiler warning (-Wswitch; an error in the project's builds)
+// instead of a target that silently runs as another. nullopt: not an enumerator. GCC's and
+// clang's CPU checks include the operating system's support for the AVX registers.
+std::optional<TargetRow> rowOf(SimdTarget target) {
   switch (target) {
-    case SimdTarget::kScalar: return "scalar";
-    case SimdTarget::kSse2: return "sse2";
-    case SimdTarget::kAvx2: return "avx2";
+    case SimdTarget::kScalar: return TargetRow{"scalar", [] { return true; }, nullptr};
+    case SimdTarget::kSse2: return TargetRow{"sse2", [] { return true; }, &detail::kSse2Kernels};  // part of x86-64
+    case SimdTarget::kAvx2:
+      return TargetRow{"avx2", [] { return __builtin_cpu_supports("avx2") != 0; }, &detail::kAvx2Kernels};
   }
-  return "?";
+  return std::nullopt;
 }
 
+TargetRow row(SimdTarget target) {
+  if (const std::optional<TargetRow> r = rowOf(target)) return *r;
+  throw std::logic_error("SimdTarget " + std::to_string(static_cast<int>(target)) +
+                         " has no row in simd.cpp's table");
+}
+
+// "sse2 or avx2": the names a message offers.
+std::string names(bool kernelsOnly) {
+  std::vector<const char*> list;
+  for (const SimdTarget t : simdTargets()) {
+    const TargetRow r = row(t);
+    if (!kernelsOnly || r.kernels) list.push_back(r.name);
+  }
+  std::string text;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    text += i == 0 ? "" : (i + 1 == list.size() ? " or " : ", ");
+    text += list[i];
+  }
+  return text;
+}
+}  // namespace
+
+// The enumerators are 0, 1, 2, ... (simd.h), so they are the values with a row, counted up.
+const std::vector<SimdTarget>& simdTargets() {
+  static const std::vector<SimdTarget> targets = [] {
+    std::vector<SimdTarget> t;
+    for (int i = 0; rowOf(static_cast<SimdTarget>(i)); ++i) t.push_back(static_cast<SimdTarget>(i));
+    return t;
+  }();
+  return targets;
+}
+
+const char* simdTargetName(SimdTarget target) { return row(target).name; }
+
 bool parseSimdTargetName(std::string_view name, SimdTarget* target) {
-  for (const SimdTarget t : kTargets) {
-    if (name == simdTargetName(t)) {
+  for (const SimdTarget t : simdTargets()) {
+    if (name == row(t).name) {
       *target = t;
       return true;
     }
@@ -31,41 +84,46 @@ bool parseSimdTargetName(std::string_view name, SimdTarget* target) {
 }
 
 int simdLanes(SimdTarget target) {
-  switch (target) {
-    case SimdTarget::kScalar: return 1;
-    case SimdTarget::kSse2: return 2;
-    case SimdTarget::kAvx2: return 4;
+  const TargetRow r = row(target);
+  return r.kernels ? r.kernels->lanes : 1;
+}
+
+bool cpuSupports(SimdTarget target) { return row(target).supported(); }
+
+bool hasSimdKernels(SimdTarget target) { return row(target).kernels != nullptr; }
+
+const detail::SimdKernels& detail::kernelsFor(SimdTarget target) {
+  const TargetRow r = row(target);
+  if (!r.kernels) throw InputError(std::string("SIMD target ") + r.name + ": it has no SIMD kernels");
+  return *r.kernels;
+}
+
+SimdTarget widestSimdTarget() {
+  SimdTarget best = SimdTarget::kScalar;
+  for (const SimdTarget t : simdTargets()) {
+    if (cpuSupports(t)) best = t;
   }
-  return 1;
+  return best;
 }
 
-bool cpuSupports(SimdTarget target) {
-  // GCC's and clang's checks include the operating system's support for the AVX registers.
-  if (target == SimdTarget::kAvx2) return __builtin_cpu_supports("avx2");
-  return true;  // scalar code, and SSE2 is part of x86-64
-}
-
-SimdTarget selectSimdTarget(SimdTarget requested, const char* source) {
+SimdTarget selectSimdTarget(SimdTarget requested, const std::string& source) {
   if (!cpuSupports(requested)) {
-    throw InputError(std::string(source) + ": this CPU does not support " +
-                     simdTargetName(requested));
+    throw InputError(source + ": this CPU does not support " + simdTargetName(requested));
   }
   return requested;
 }
 
-SimdTarget selectSimdTarget() {
-  if (const char* forced = std::getenv("BACKSUB_SIMD"); forced != nullptr && *forced != '\0') {
-    SimdTarget t;
-    if (!parseSimdTargetName(forced, &t)) {
-      throw InputError(std::string("BACKSUB_SIMD: must be scalar, sse2 or avx2, is \"") + forced + "\"");
-    }
-    return selectSimdTarget(t, "BACKSUB_SIMD");
+SimdTarget parseSimdTarget(std::string_view name, const std::string& source, bool kernelsOnly) {
+  SimdTarget t;
+  if (!parseSimdTargetName(name, &t) || (kernelsOnly && !hasSimdKernels(t))) {
+    throw InputError(source + ": must be " + names(kernelsOnly) + ", is '" + std::string(name) + "'");
   }
-  SimdTarget best = SimdTarget::kScalar;
-  for (const SimdTarget t : kTargets) {
-    if (cpuSupports(t)) best = t;
-  }
-  return best;
+  return selectSimdTarget(t, source);
+}
+
+std::optional<SimdTarget> simdTargetFromVariable(const char* value, bool kernelsOnly) {
+  if (value == nullptr || *value == '\0') return std::nullopt;
+  return parseSimdTarget(value, kSimdVariable, kernelsOnly);
 }
 
 }  // namespace backsub

@@ -151,8 +151,8 @@ TEST(NoAllocation, EffectorLaneDerivativeCalls) {
   Eigen::VectorXd x = plausibleState(sc, 4);
   x.segment<3>(StateLayout::kPosition) = Vec3(7000e3, 0, 0);
   Eigen::VectorXd xDot(x.size());
-  for (const SimdTarget target : {SimdTarget::kSse2, SimdTarget::kAvx2}) {
-    if (!cpuSupports(target)) continue;
+  for (const SimdTarget target : simdTargets()) {
+    if (!hasSimdKernels(target) || !cpuSupports(target)) continue;
     double checksum = 0;
     Workspace ws(sc);
     const Counts before = now();
@@ -189,13 +189,14 @@ TEST(NoAllocation, InputsSteppingAndFeedback) {
   Eigen::VectorXd xDot(x.size());
   Workspace ws(sc);
   double checksum = 0;
+  const std::vector<SimdTarget>& targets = simdTargets();  // built on its first call
   Counts before = now();
   for (int i = 0; i < 10000; ++i) {
     u(i % u.size()) += 1e-3;
     derivatives(sc, ws, x, u, &xDot);
     checksum += xDot(xDot.size() - 1);
-    for (const SimdTarget target : {SimdTarget::kSse2, SimdTarget::kAvx2}) {
-      if (!cpuSupports(target)) continue;
+    for (const SimdTarget target : targets) {
+      if (!hasSimdKernels(target) || !cpuSupports(target)) continue;
       derivatives(sc, ws, x, u, &xDot, target);
       checksum += xDot(xDot.size() - 1);
     }
