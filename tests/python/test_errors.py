@@ -132,3 +132,25 @@ def test_a_history_too_large_for_memory_is_refused_up_front():
     with pytest.raises(backsub.InputError, match="BACKSUB_MAX_RESULT_BYTES") as e:
         sc.simulate(duration=1e6, dt=1e-3, output_every=1)
     assert "1000000001 outputs" in str(e.value)
+
+
+def test_backsub_simd_is_read_at_each_call_and_a_bad_value_names_the_variable(monkeypatch):
+    """The module reads BACKSUB_SIMD where it is called (the library takes the target as an
+    argument); batch_rollout's simd= argument wins over it."""
+    from backsub import _core
+    sc = backsub.load([p for p in SCENARIOS if p.endswith("one_panel.json")][0])
+    monkeypatch.setenv("BACKSUB_SIMD", "neon")
+    for call in (sc.derivatives, lambda: sc.simulate(duration=0.1)):
+        with pytest.raises(backsub.InputError, match=r"^BACKSUB_SIMD: must be scalar, sse2 or avx2, is 'neon'$"):
+            call()
+    assert _core.batch_rollout([sc._system], simd="sse2", histories=False)["simd"] == "sse2"
+    monkeypatch.setenv("BACKSUB_SIMD", "scalar")  # the derivative path has a scalar one, the batch none
+    assert np.all(np.isfinite(sc.derivatives()))
+    with pytest.raises(backsub.InputError, match=r"^BACKSUB_SIMD: must be sse2 or avx2, is 'scalar'$"):
+        _core.batch_rollout([sc._system])
+    with open("/proc/cpuinfo") as f:
+        avx2 = " avx2" in f.read()
+    for target in ("sse2", "avx2") if avx2 else ("sse2",):
+        monkeypatch.setenv("BACKSUB_SIMD", target)
+        assert _core.batch_rollout([sc._system], histories=False)["simd"] == target
+
