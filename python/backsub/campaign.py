@@ -84,7 +84,7 @@ def dcm_to_mrp(c):
 class Dispersion:
     """One entry of `dispersions`, expanded to concrete paths (no [*])."""
 
-    def __init__(self, spec, k, nominal_json):
+    def __init__(self, spec, k, nominal_json, nominal):
         self.where = f"dispersions[{k}]"
         if not isinstance(spec, dict) or "path" not in spec or "distribution" not in spec:
             raise InputError(f"{self.where}: must be an object with path and distribution")
@@ -116,7 +116,6 @@ class Dispersion:
                     raise InputError(f"{where}.{key}: must be a number >= 0")
                 setattr(self, key, float(v))
         self.paths = _core.expand_path(nominal_json, self.path, where)
-        nominal = json.loads(nominal_json)
         self.nominal = []
         for p in self.paths:
             node = _get(nominal, p, where)  # InputError (a ValueError) when there is no such field
@@ -193,7 +192,8 @@ class Campaign:
         specs = doc.get("dispersions", [])
         if not isinstance(specs, list):
             raise InputError(f"{source}: dispersions: must be an array")
-        self.dispersions = [Dispersion(s, k, self.base_json) for k, s in enumerate(specs)]
+        nominal = json.loads(self.base_json)  # parsed once for every dispersion's nominal values
+        self.dispersions = [Dispersion(s, k, self.base_json, nominal) for k, s in enumerate(specs)]
         retain = doc.get("retain", {})
         self.retain_every = retain.get("every", 0) if isinstance(retain, dict) else None
         if not isinstance(self.retain_every, int) or isinstance(self.retain_every, bool) or self.retain_every < 0:

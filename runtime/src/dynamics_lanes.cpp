@@ -46,10 +46,9 @@ void applyLaneInputs(const Model& model, detail::EffectorLanes& lanes, const Eig
     const detail::LaneBlock& blk = lanes.blocks[b];
     double* groups = lanes.groups[b].data();
     for (std::size_t i = 0; i < blk.count; ++i) {
-      double* group = groups + (i / detail::kLaneGroup) * blk.entries * detail::kLaneGroup;
       const Eigen::Index first = L.offset(b, i);
       for (std::size_t k = 0; k < act.size(); ++k) {
-        group[act[k].laneEntry * detail::kLaneGroup + i % detail::kLaneGroup] = u(first + static_cast<Eigen::Index>(k));
+        groups[detail::laneOffset(i, blk.entries, act[k].laneEntry)] = u(first + static_cast<Eigen::Index>(k));
       }
     }
   });

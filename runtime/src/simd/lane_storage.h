@@ -21,6 +21,12 @@ inline constexpr std::size_t kLaneAlignment = 64;  // a cache line; a multiple o
 // The kernels keep, per coordinate, ab's row (6 doubles: [rDDot; omegaDot]) and c (1).
 inline constexpr std::size_t kLaneTermsPerCoordinate = 6 + 1;
 
+// Where entry `entry` of effector `index` lives in its type's groups (`entries` per effector,
+// laneScalars): its group, then the entry's kLaneGroup lanes, then its lane.
+inline std::size_t laneOffset(std::size_t index, std::size_t entries, std::size_t entry) {
+  return (index / kLaneGroup) * entries * kLaneGroup + entry * kLaneGroup + index % kLaneGroup;
+}
+
 // Allocates at kLaneAlignment, so that a lane group can be read as batches in place.
 template <typename T>
 struct LaneAllocator {
@@ -122,10 +128,9 @@ struct EffectorLanes {
     const std::size_t lane = index % kLaneGroup;
     const std::size_t entries = laneScalars<T>();
     if (lane == 0) lanes->resize(lanes->size() + entries * kLaneGroup);
-    double* group = lanes->data() + lanes->size() - entries * kLaneGroup;
     std::size_t e = 0;
     visitLaneScalars<T, double>(params, constants, [&](const double& v) {
-      double* entry = group + (e++) * kLaneGroup;
+      double* entry = lanes->data() + laneOffset(index - lane, entries, e++);  // the group's lane 0
       if (lane == 0) {
         for (std::size_t l = 0; l < kLaneGroup; ++l) entry[l] = v;
       } else {
