@@ -36,6 +36,7 @@ class Body:
     temporaries: tuple = ()  # (name, expression)
     assignments: tuple = ()  # (field, index, expression)
     copies: tuple = ()       # (field, index, source field, source index): mirrors and transposes
+    sincos: tuple = ()       # (sine name, cosine name, angle): both from one sincos() call
     unused: frozenset = frozenset()  # inputs it does not read, rendered as comments
     ops: int = 0
     numeric: bool = False
@@ -110,6 +111,20 @@ def _entries(field: spec.Field, value):
             yield ((i,) if cols == 1 else (i, j)), value[i, j], mirror
 
 
+def _paired_trig(exprs: list) -> tuple[dict, list]:
+    """Every angle whose sine and cosine both appear: ({sin(a): s, cos(a): c}, [(s, c, a)]), in
+    a fixed order. One sincos() then computes both (SIMD batches share the argument reduction and
+    the polynomials between the two: about 40 % of their cost)."""
+    def angles(kind):
+        return {n.args[0] for e in exprs for n in sp.preorder_traversal(e) if isinstance(n, kind)}
+    both = sorted(angles(sp.sin) & angles(sp.cos), key=sp.default_sort_key)
+    pairs = [(sp.Symbol(f"sin{i}"), sp.Symbol(f"cos{i}"), a) for i, a in enumerate(both)]
+    mapping = {}
+    for s, c, a in pairs:
+        mapping.update({sp.sin(a): s, sp.cos(a): c})
+    return mapping, pairs
+
+
 def _emit(fn: spec.Function, source: dict, sizes: dict, accessors: dict, carried: dict,
           pool: ConstantPool) -> Body:
     """One function: joint CSE of every output entry, assignments in field order, then the
@@ -124,8 +139,10 @@ def _emit(fn: spec.Function, source: dict, sizes: dict, accessors: dict, carried
         nonzero = [pool.hoist(e) for e in nonzero]
         names.update({s: ("k.c", (i,)) for i, s in enumerate(pool.symbols)})
     printer = ScalarPrinter(names)
-    replacements, reduced = sp.cse(nonzero, symbols=sp.numbered_symbols("tmp"), order="canonical")
     used = set().union(*(e.free_symbols for e in nonzero))
+    trig, pairs = _paired_trig(nonzero)
+    nonzero = [e.xreplace(trig) for e in nonzero]
+    replacements, reduced = sp.cse(nonzero, symbols=sp.numbered_symbols("tmp"), order="canonical")
     carried = dict(carried, constants=set(pool.symbols))
     reduced_iter = iter(reduced)
     assignments = tuple((name, index, printer.doprint(next(reduced_iter) if expr != 0 else expr))
@@ -137,10 +154,12 @@ def _emit(fn: spec.Function, source: dict, sizes: dict, accessors: dict, carried
             copies += [(f.name, (j, i), f.transpose_of, (i, j))
                        for i in range(rows) for j in range(cols)]
     body = Body(
+        sincos=tuple((str(s), str(c), printer.doprint(a)) for s, c, a in pairs),
         temporaries=tuple((str(sym), printer.doprint(expr)) for sym, expr in replacements),
         assignments=assignments, copies=tuple(copies),
         unused=frozenset(a for a in fn.inputs if not carried[spec.ARGUMENTS[a].carries] & used),
-        ops=int(sum(sp.count_ops(e) for _, e in replacements) + sum(sp.count_ops(e) for e in reduced)))
+        ops=int(len(pairs) + sum(sp.count_ops(e) for _, e in replacements)
+                + sum(sp.count_ops(e) for e in reduced)))
     log.info("  %-28s %-18s ops %5d  temporaries %4d  (%.2f s)", "", fn.name, body.ops,
              len(body.temporaries), time.perf_counter() - started)
     return body
@@ -158,7 +177,7 @@ def _bodies(model: Model, derivation: kane.Derivation) -> tuple[dict, int]:
     sources = {"kane_terms": derivation.kane_terms, "back_substitution": reduced,
                "mass_properties": derivation.mass_properties,
                "energy_momentum": derivation.energy_momentum,
-               "body_poses": derivation.body_poses}
+               "body_poses": derivation.body_poses, "load_powers": derivation.load_powers}
     sizes = {spec.N: len(model.coordinates), spec.NB: len(model.bodies)}
     accessors, carried = _accessors(model), _carried(model)
     bodies = {}

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from generator.model import Model
+from generator.model import ACTUATOR, DAMPER, Model
 
 OMEGA = sp.Matrix([sp.Symbol(f"omega_BN_B_{i}") for i in range(3)])
 V_B = sp.Matrix([sp.Symbol(f"v_BN_B_{i}") for i in range(3)])
@@ -34,6 +34,7 @@ class Derivation:
     mass_properties: dict
     energy_momentum: dict
     body_poses: dict
+    load_powers: dict
 
 
 def derive(model: Model) -> Derivation:
@@ -77,17 +78,9 @@ def derive(model: Model) -> Derivation:
         momentum += m * v
         angular_momentum += m * r.cross(v) + I_omega
 
+    loads = nonconservative_forces(model)
     for i, c in enumerate(model.coordinates):
-        f[6 + i] += -sp.diff(model.potential, c.q) + model.nonconservative.get(c.name, 0)
-    # An internal torque pair T (on `on`, -T on `against`) does virtual work T . delta(omega_rel):
-    # its generalized forces are T projected on the partial angular velocities of the relative
-    # motion. The hub's speeds move both members alike, so their rows get nothing.
-    for torque in model.torques:
-        omega_rel = torque.on.omega_FB_B
-        if torque.against is not None:
-            omega_rel = omega_rel - torque.against.omega_FB_B
-        if n:
-            f[6:, :] += omega_rel.jacobian(u).T * torque.torque_B
+        f[6 + i] += -sp.diff(model.potential, c.q) + loads[i]
 
     kane_terms = {
         "M_hh": M[:6, :6],
@@ -109,7 +102,38 @@ def derive(model: Model) -> Derivation:
         "linearMomentum_B": momentum,
         "angularMomentum_B": angular_momentum,
     }
-    return Derivation(model, kane_terms, mass_properties, energy_momentum, body_poses(model))
+    return Derivation(model, kane_terms, mass_properties, energy_momentum, body_poses(model),
+                      load_powers(model, loads))
+
+
+def nonconservative_forces(model: Model) -> sp.Matrix:
+    """The generalized forces of the internal nonconservative loads, one per coordinate. An
+    internal torque pair T (on `on`, -T on `against`) does virtual work T . delta(omega_rel): its
+    generalized forces are T projected on the partial angular velocities of the relative motion.
+    The hub's speeds move both members alike, so their rows get nothing."""
+    u = [c.u for c in model.coordinates]
+    loads = sp.Matrix([model.nonconservative.get(c.name, sp.Integer(0)) for c in model.coordinates])
+    for torque in model.torques:
+        omega_rel = torque.on.omega_FB_B
+        if torque.against is not None:
+            omega_rel = omega_rel - torque.against.omega_FB_B
+        if u:
+            loads += omega_rel.jacobian(u).T * torque.torque_B
+    return loads
+
+
+def load_powers(model: Model, loads: sp.Matrix) -> dict:
+    """The power of the dampers and of the actuators: qDot . Q with the other role's parameters
+    zero. Every load vanishes with its role's parameters (Model.check), so the two add up to the
+    loads' whole power, and energy balances as dE/dt = damperPower + actuatorPower + the hub's
+    external loads' power (the hub's speeds do no work against internal loads)."""
+    power = (sp.Matrix([[c.u for c in model.coordinates]]) * loads)[0, 0] if model.coordinates \
+        else sp.Integer(0)
+
+    def without(role):
+        return {s: 0 for p in model.params if p.role == role for s in sp.Matrix([p.value])}
+    return {"damperPower": power.xreplace(without(ACTUATOR)),
+            "actuatorPower": power.xreplace(without(DAMPER))}
 
 
 def _joint_axis(model: Model, body) -> tuple[sp.Matrix, sp.Matrix]:

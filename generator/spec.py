@@ -84,6 +84,11 @@ ENERGY_MOMENTUM = Struct("EnergyMomentum", (
 ), (Field("kineticEnergy", SCALAR_SHAPE), Field("potentialEnergy", SCALAR_SHAPE),
     Field("linearMomentum_B", VEC3), Field("angularMomentum_B", VEC3)))
 
+LOAD_POWERS = Struct("LoadPowers", (
+    "The power of an effector's internal nonconservative loads (the energy balance's terms).",
+), (Field("damperPower", SCALAR_SHAPE, "the dampers' power, W (never positive)"),
+    Field("actuatorPower", SCALAR_SHAPE, "the actuators' (motors') power, W")))
+
 # Each effector's own struct of precomputed parameter-only values (rendered in its header).
 CONSTANTS = Struct("Constants", (), (Field("c", Shape(K)),))
 
@@ -101,7 +106,8 @@ BODY_POSES = Struct("BodyPoses", (
 # Structs rendered in each effector's header, sized by that effector.
 OWN_STRUCTS = (CONSTANTS, BODY_POSES)
 
-COMMON_STRUCTS = (KANE_TERMS, BACK_SUB_TERMS, MASS_PROPERTIES, FIRST_MOMENT, ENERGY_MOMENTUM)
+COMMON_STRUCTS = (KANE_TERMS, BACK_SUB_TERMS, MASS_PROPERTIES, FIRST_MOMENT, ENERGY_MOMENTUM,
+                  LOAD_POWERS)
 
 
 @dataclass(frozen=True)
@@ -161,6 +167,9 @@ FUNCTIONS = (
     Function("energyMomentum",
              "Kinetic and potential energy, linear momentum and angular momentum about B.",
              ("p", "q", "qDot", "v_BN_B", "omega_BN_B"), ENERGY_MOMENTUM, "energy_momentum"),
+    Function("loadPowers",
+             "The power of the dampers and of the actuators (motors): qDot . Q of each role.",
+             ("p", "q", "qDot"), LOAD_POWERS, "load_powers"),
     Function("bodyPoses", "Every body's mass, pose and joint axis relative to the hub (drawing).",
              ("p", "q"), BODY_POSES, "body_poses"),
 )

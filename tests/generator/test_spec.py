@@ -10,7 +10,7 @@ import pytest
 import sympy as sp
 
 from generator import codegen, kane, spec
-from generator.model import NONNEGATIVE, POSITIVE, Model
+from generator.model import ACTUATOR, ANY, DAMPER, NONNEGATIVE, POSITIVE, Model
 from generator.models import rigid_hub
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -100,6 +100,53 @@ int main() {
     out = [float(v) for v in subprocess.run([str(exe)], check=True, capture_output=True,
                                             text=True).stdout.split()]
     assert out == pytest.approx([2.0, -3 * 0.5 + 2 * 0.5 * 0.25, 3 * 0.25 / 2, 0.0], rel=1e-15, abs=1e-15)
+
+
+def whirler():
+    """A bead on a rod turning about b3 by phi, with a damper and a motor on phi."""
+    m = Model("test_whirler", "test_whirlers", "A bead on a rod turning about b3.")
+    mass = m.scalar("mass", POSITIVE, "bead mass, kg")
+    length = m.scalar("length", POSITIVE, "rod length, m")
+    c = m.scalar("c", NONNEGATIVE, "damper, N m s/rad", DAMPER)
+    torque = m.scalar("torque", ANY, "motor torque, N m", ACTUATOR)
+    phi = m.coordinate("phi", "rod angle about b3, rad")
+    m.particle("bead", mass, sp.Matrix([length * sp.cos(phi.q), length * sp.sin(phi.q), 0]))
+    m.add_generalized_force(phi, -c * phi.u + torque)
+    return m
+
+
+@pytest.mark.skipif(not shutil.which("g++"), reason="needs g++")
+def test_one_sincos_per_angle_and_the_load_powers(tmp_path):
+    """Wherever an angle's sine and cosine are both needed they come from one sincos() call (no
+    separate sin or cos of it remains), and loadPowers gives the damper's -c phiDot^2 and the
+    motor's torque phiDot, compiled and run."""
+    files = codegen.generate([("generator/models/rigid_hub.py", rigid_hub.build()),
+                              ("tests/generator/test_spec.py", whirler())])
+    text = files["include/backsub/generated/test_whirler.h"]
+    assert "sincos(Scalar(q(0)))" in text
+    assert not re.search(r"[^n](sin|cos)\(q\(0\)\)", text)
+    for rel, body in files.items():
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_text(body)
+    main = tmp_path / "main.cpp"
+    main.write_text("""#include <cstdio>
+#include "backsub/generated/test_whirler.h"
+using S = backsub::gen::TestWhirler<double>;
+int main() {
+  S::Params p; p.mass = 2; p.length = 0.5; p.c = 3; p.torque = 7;
+  S::Coords q(0.3), qDot(0.25);
+  backsub::gen::LoadPowers<double> lp; S::loadPowers(p, q, qDot, &lp);
+  backsub::gen::MassProperties<double> mp; S::massProperties(p, q, qDot, &mp);
+  std::printf("%.17g %.17g %.17g %.17g\\n", lp.damperPower, lp.actuatorPower, mp.firstMoment_B(0), mp.firstMoment_B(1));
+}
+""")
+    exe = tmp_path / "main"
+    subprocess.run(["g++", "-std=c++17", "-Wall", "-Wextra", "-Werror", f"-I{tmp_path / 'include'}",
+                    "-isystem", "/usr/include/eigen3", "-o", str(exe), str(main)], check=True)
+    out = [float(v) for v in subprocess.run([str(exe)], check=True, capture_output=True,
+                                            text=True).stdout.split()]
+    assert out == pytest.approx([-3 * 0.25**2, 7 * 0.25, 2 * 0.5 * 0.955336489125606,
+                                 2 * 0.5 * 0.29552020666133955], rel=1e-15)
 
 
 def test_renamed_output_is_refused():

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <utility>
 
 namespace backsub::gen {
 
@@ -26,6 +27,14 @@ using std::sinh;
 using std::sqrt;
 using std::tan;
 using std::tanh;
+
+// The sine and cosine of one angle, which generated code asks for together. SIMD batches' own
+// sincos (found by argument-dependent lookup, and more specialised than this) shares their
+// argument reduction and polynomials; for float and double the compiler fuses the two calls.
+template <typename Scalar>
+inline std::pair<Scalar, Scalar> sincos(const Scalar& angle) {
+  return {sin(angle), cos(angle)};
+}
 
 template <typename Scalar>
 using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
@@ -102,6 +111,13 @@ struct EnergyMomentum {
   Scalar potentialEnergy;
   Vec3<Scalar> linearMomentum_B;
   Vec3<Scalar> angularMomentum_B;
+};
+
+// The power of an effector's internal nonconservative loads (the energy balance's terms).
+template <typename Scalar>
+struct LoadPowers {
+  Scalar damperPower;  // the dampers' power, W (never positive)
+  Scalar actuatorPower;  // the actuators' (motors') power, W
 };
 
 // Eliminates an effector's coordinates from its Kane terms. The coordinate block is factored

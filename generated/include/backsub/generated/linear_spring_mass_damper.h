@@ -345,6 +345,13 @@ struct LinearSpringMassDamper {
     out->angularMomentum_B(2) = p.mass*(-(tmp0*tmp5) + tmp1*tmp4);
   }
 
+  // The power of the dampers and of the actuators (motors): qDot . Q of each role.
+  // Total ops: 3, temporaries: 0
+  static void loadPowers(const Params& p, const Coords& /*q*/, const Coords& qDot, LoadPowers<Scalar>* out) {
+    out->damperPower = -(p.c*(qDot(0)*qDot(0)));
+    out->actuatorPower = Scalar(0);
+  }
+
   // Every body's mass, pose and joint axis relative to the hub (drawing).
   // Total ops: 6, temporaries: 0
   static void bodyPoses(const Params& p, const Coords& q, BodyPoses* out) {

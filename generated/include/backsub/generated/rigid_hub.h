@@ -261,6 +261,13 @@ struct RigidHub {
     out->angularMomentum_B(2) = p.mass*(p.r_BcB_B(0)*tmp4 - (p.r_BcB_B(1)*tmp5)) + tmp2;
   }
 
+  // The power of the dampers and of the actuators (motors): qDot . Q of each role.
+  // Total ops: 0, temporaries: 0
+  static void loadPowers(const Params& /*p*/, const Coords& /*q*/, const Coords& /*qDot*/, LoadPowers<Scalar>* out) {
+    out->damperPower = Scalar(0);
+    out->actuatorPower = Scalar(0);
+  }
+
   // Every body's mass, pose and joint axis relative to the hub (drawing).
   // Total ops: 0, temporaries: 0
   static void bodyPoses(const Params& p, const Coords& /*q*/, BodyPoses* out) {
