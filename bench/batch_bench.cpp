@@ -4,7 +4,7 @@
 // (instance-steps per second). ClosedLoop (issue 26): the same instances under linear state
 // feedback sampled every 10 steps, one at a time and batched, and batched with six requirement
 // metrics accumulated at every step, and with those and energy_balance_residual (the loads'
-// powers at every RK4 stage: full-matrix evaluations on the generic side).
+// powers at every RK4 stage and the energy at every step, computed in the lanes).
 #include <backsub/batch.h>
 #include <backsub/control.h>
 #include <backsub/integrators.h>

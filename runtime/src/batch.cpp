@@ -66,7 +66,7 @@ class ArraySink : public detail::BatchSink {
         scratch_(workers, Eigen::VectorXd(static_cast<Eigen::Index>(shape.states))) {
     metrics_.reserve(model.size());
     for (std::size_t i = 0; i < model.size(); ++i) {
-      metrics_.emplace_back(settings.metrics, model.control(i), settings.simulation.duration, &model.instance(i));
+      metrics_.emplace_back(settings.metrics, model.control(i), settings.simulation.duration);
     }
   }
   // Some metric needs the loads' powers at the RK4 stages (the same requests for every instance).
@@ -107,15 +107,17 @@ class ArraySink : public detail::BatchSink {
         std::fill(m, m + shape_.metrics, std::numeric_limits<double>::quiet_NaN());
       }
     }
-    metrics_[instance].release();
   }
 
-  void start(std::size_t instance, const double* x, std::size_t stride) override { metrics_[instance].start(x, stride); }
-  void step(std::size_t instance, double t, double h, const double* x, const double* u, std::size_t stride) override {
-    metrics_[instance].step(t, h, x, u, stride);
+  void start(std::size_t instance, const double* x, std::size_t stride, double energy) override {
+    metrics_[instance].start(x, stride, energy);
   }
-  void stage(std::size_t instance, int index, const double* x, const double* u, std::size_t stride) override {
-    metrics_[instance].stage(index, x, u, stride);
+  void step(std::size_t instance, double t, double h, const double* x, const double* u, std::size_t stride,
+            double energy) override {
+    metrics_[instance].step(t, h, x, u, stride, energy);
+  }
+  void stage(std::size_t instance, int index, double inputPower, double damperPower) override {
+    metrics_[instance].stage(index, inputPower, damperPower);
   }
 
  private:

@@ -11,10 +11,10 @@
 #include <sstream>
 #include <variant>
 
+#include <backsub/detail/energy_balance.h>
 #include <backsub/diagnostics.h>
 #include <backsub/dynamics.h>
 #include <backsub/errors.h>
-#include <backsub/full_matrix.h>
 #include <backsub/linearize.h>
 #include <unsupported/Eigen/AutoDiff>
 #include <backsub/mrp.h>
@@ -554,30 +554,8 @@ namespace backsub {
 
 struct InputWork::Impl {
   const Model& model;
-  Model undamped;  // every damper parameter zero
-  FullMatrixWorkspace ws, wsUndamped;
-  Eigen::VectorXd zero, f, speeds;
-  std::vector<CoordinateSlot> slots;
-  explicit Impl(const Model& m)
-      : model(m),
-        undamped(m.cast<double>([](auto tag, std::size_t, auto& params) {
-          using Effector = typename decltype(tag)::Effector;
-          Effector::visitLoadParams(params, [](const char*, gen::ParamRole role, auto& member) {
-            if (role != gen::ParamRole::kDamper) return;
-            using Member = std::decay_t<decltype(member)>;
-            if constexpr (std::is_arithmetic_v<Member>) {
-              member = 0;
-            } else {
-              member.setZero();
-            }
-          });
-        })),
-        ws(m),
-        wsUndamped(undamped),
-        zero(Eigen::VectorXd::Zero(m.inputs().size())),
-        f(m.layout().numAccelerations()),
-        speeds(m.layout().numAccelerations()),
-        slots(m.layout().coordinateSlots()) {}
+  detail::InputParams<double> inputs;  // the parameters with u's actuator entries, as the derivative path reads them
+  explicit Impl(const Model& m) : model(m), inputs(m) {}
 };
 
 InputWork::InputWork(const Model& model) : impl_(std::make_unique<Impl>(model)) {}
@@ -585,15 +563,10 @@ InputWork::~InputWork() = default;
 
 void InputWork::powers(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double* input, double* damper) {
   Impl& m = *impl_;
-  m.speeds.segment<3>(0) = dcmFromMrp(x.segment<3>(StateLayout::kAttitude)) * x.segment<3>(StateLayout::kVelocity);
-  m.speeds.segment<3>(3) = x.segment<3>(StateLayout::kRate);
-  for (const CoordinateSlot& c : m.slots) m.speeds(c.accelerationIndex) = x(c.rateOffset);
-  massMatrix(m.model, m.ws, x, u);
-  m.f = m.ws.f;
-  massMatrix(m.undamped, m.wsUndamped, x, u);
-  *damper = m.speeds.dot(m.f - m.wsUndamped.f);
-  massMatrix(m.model, m.ws, x, m.zero);
-  *input = m.speeds.dot(m.f - m.ws.f);
+  checkStateSize(m.model, x.size());
+  detail::checkInputSize(m.model, u.size());
+  detail::applyInputs(m.model, m.inputs, u);
+  detail::loadPowers(m.model, m.inputs, x, u, input, damper);
 }
 
 }  // namespace backsub

@@ -1,5 +1,6 @@
 #include <backsub/diagnostics.h>
 
+#include <backsub/detail/energy_balance.h>
 #include <backsub/dynamics.h>
 #include <backsub/mrp.h>
 
@@ -74,6 +75,11 @@ Diagnostics diagnostics(const Model& model, const Eigen::VectorXd& x) {
   d.orbitalEnergy = 0.5 * mass * d.v_CN_N.squaredNorm() + gravityPotential;
   d.orbitalAngularMomentum_N = d.r_CN_N.cross(mass * d.v_CN_N);
   return d;
+}
+
+double totalEnergy(const Model& model, const Eigen::VectorXd& x) {
+  checkStateSize(model, x.size());
+  return detail::totalEnergy(model, x);
 }
 
 const std::array<const char*, kNumDiagnosticColumns>& diagnosticColumnNames() {

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <backsub/diagnostics.h>
 #include <backsub/errors.h>
 #include <backsub/input_layout.h>
 #include <backsub/number_format.h>
@@ -74,41 +73,20 @@ void checkMetricRequest(const MetricRequest& r, const StateLayout& layout, Eigen
   }
 }
 
-// The energy balance's scratch: the works' powers (InputWork) and the state and inputs as vectors.
-struct MetricAccumulator::Energy {
-  InputWork work;
-  Eigen::VectorXd x, u;
-  explicit Energy(const Model& m) : work(m), x(m.layout().size()), u(m.inputs().size()) {}
-};
-
 MetricAccumulator::MetricAccumulator(const std::vector<MetricRequest>& requests, const ControlSettings& control,
-                                     double duration, const Model* model)
-    : requests_(&requests), control_(&control), duration_(duration), values_(2 * requests.size(), 0.0), model_(model) {
+                                     double duration)
+    : requests_(&requests), control_(&control), duration_(duration), values_(2 * requests.size(), 0.0) {
   for (const MetricRequest& r : requests) {
     pointing_ = pointing_ || needsPointing(r.kind);
     energy_ = energy_ || r.kind == MetricKind::kEnergyBalanceResidual;
   }
-  if (energy_ && !model_) throw std::invalid_argument("MetricAccumulator: energy_balance_residual needs the model");
   turning_ = control.type == ControlSettings::Kind::kMrpPd && control.omega_RN_N.squaredNorm() > 0;
   fixedReference_ = referenceAttitude(control, 0.0);
 }
 
-MetricAccumulator::MetricAccumulator(MetricAccumulator&&) noexcept = default;
-MetricAccumulator::~MetricAccumulator() = default;
-
-void MetricAccumulator::release() { scratch_.reset(); }
-
-namespace {
-void gather(const double* from, std::size_t stride, Eigen::VectorXd* to) {
-  for (Eigen::Index i = 0; i < to->size(); ++i) (*to)(i) = from[static_cast<std::size_t>(i) * stride];
-}
-}  // namespace
-
-void MetricAccumulator::stage(int index, const double* x, const double* u, std::size_t stride) {
-  Energy& e = *scratch_;
-  gather(x, stride, &e.x);
-  gather(u, stride, &e.u);
-  e.work.powers(e.x, e.u, &inputPower_[static_cast<std::size_t>(index)], &damperPower_[static_cast<std::size_t>(index)]);
+void MetricAccumulator::stage(int index, double inputPower, double damperPower) {
+  inputPower_[static_cast<std::size_t>(index)] = inputPower;
+  damperPower_[static_cast<std::size_t>(index)] = damperPower;
 }
 
 double MetricAccumulator::pointingError(double t, const double* x, std::size_t stride) const {
@@ -117,18 +95,13 @@ double MetricAccumulator::pointingError(double t, const double* x, std::size_t s
   return pointingErrorDeg(sigma, turning_ ? referenceAttitude(*control_, t) : fixedReference_);
 }
 
-void MetricAccumulator::start(const double* x, std::size_t stride) {
+void MetricAccumulator::start(const double* x, std::size_t stride, double energy) {
   std::fill(values_.begin(), values_.end(), 0.0);
-  if (energy_) {
-    scratch_ = std::make_unique<Energy>(*model_);  // its works start at 0
-    gather(x, stride, &scratch_->x);
-    energy0_ = diagnostics(*model_, scratch_->x).totalEnergy;
-    residual_ = 0;
-  }
+  energy0_ = energy;
+  inputWork_ = damperWork_ = residual_ = 0;
   observe(0.0, x, stride);
 }
 
-// values_[k]: the request's running value; values_[n + k]: settling's "outside the band" flag.
 void MetricAccumulator::observe(double t, const double* x, std::size_t stride) {
   const std::size_t n = requests_->size();
   const double error = pointing_ ? pointingError(t, x, stride) : 0.0;
@@ -168,19 +141,18 @@ void MetricAccumulator::observe(double t, const double* x, std::size_t stride) {
   lastTime_ = t;
 }
 
-void MetricAccumulator::step(double t, double h, const double* x, const double* u, std::size_t stride) {
+void MetricAccumulator::step(double t, double h, const double* x, const double* u, std::size_t stride,
+                             double energy) {
   for (std::size_t k = 0; k < requests_->size(); ++k) {
     const MetricRequest& r = (*requests_)[k];
     if (r.kind != MetricKind::kPeakInput && r.kind != MetricKind::kRmsInput) continue;
     const double held = u[static_cast<std::size_t>(r.index) * stride];
     values_[k] = r.kind == MetricKind::kPeakInput ? std::max(values_[k], std::abs(held)) : values_[k] + held * held * h;
   }
-  if (energy_) {  // the works as the single run's integrator adds them (integrators.cpp, rk4StepWithWork)
-    InputWork& work = scratch_->work;
-    work.addRk4Step(h, inputPower_, damperPower_);
-    gather(x, stride, &scratch_->x);
-    const double energy = diagnostics(*model_, scratch_->x).totalEnergy;
-    const double r = std::abs(energy - energy0_ - work.work() - work.damperWork());
+  if (energy_) {  // the works as the single run's integrator adds them (InputWork::addRk4Step)
+    inputWork_ += InputWork::rk4Work(h, inputPower_);
+    damperWork_ += InputWork::rk4Work(h, damperPower_);
+    const double r = std::abs(energy - energy0_ - inputWork_ - damperWork_);
     if (std::isnan(r) || r > residual_) residual_ = r;  // NaN (an energy that overflowed) sticks
   }
   observe(t, x, stride);

@@ -9,6 +9,7 @@
 #include <unsupported/Eigen/AutoDiff>  // after Eigen/Core, which it needs
 #include <backsub/control.h>
 #include <backsub/diagnostics.h>
+#include <backsub/full_matrix.h>
 #include <backsub/integrators.h>
 #include <backsub/linearize.h>
 #include <backsub/mrp.h>
@@ -188,6 +189,43 @@ TEST(Control, EnergyBalanceOfClosedLoopRuns) {
     }
   });
   EXPECT_EQ(types, 4);  // spinning bodies (one and two axes), translating bodies, VSCMGs
+}
+
+// InputWork's powers (each type's generated loadPowers plus the hub's loads on v_BN_B and
+// omega_BN_B) against their definition on the whole system's M x = f (full_matrix.h, assembled
+// from the Kane terms): the generalized speeds [v_BN_B; omega_BN_B; qDot] dotted with f at u
+// minus f at u = 0 (the inputs), and with f minus f of the model with every damper zero.
+TEST(Control, LoadPowersAreTheLoadsShareOfTheForcingOnTheSpeeds) {
+  forEachEffectorType([&](auto tag) {
+    using E = typename decltype(tag)::Effector;
+    const Model model = plausibleSpacecraft({{E::kTypeName, 2}}, 41);
+    const Model undamped = model.cast<double>([](auto t, std::size_t, auto& params) {
+      using Effector = typename decltype(t)::Effector;
+      Effector::visitLoadParams(params, [](const char*, gen::ParamRole role, auto& member) {
+        if (role == gen::ParamRole::kDamper) member *= 0;
+      });
+    });
+    const Eigen::VectorXd x = plausibleState(model, 42);
+    const Eigen::VectorXd u = Eigen::VectorXd::Random(model.inputs().size());
+    Eigen::VectorXd speeds(model.layout().numAccelerations());
+    speeds.head<3>() = dcmFromMrp(x.segment<3>(StateLayout::kAttitude)) * x.segment<3>(StateLayout::kVelocity);
+    speeds.segment<3>(3) = x.segment<3>(StateLayout::kRate);
+    for (const CoordinateSlot& c : model.layout().coordinateSlots()) speeds(c.accelerationIndex) = x(c.rateOffset);
+    FullMatrixWorkspace ws(model), wsUndamped(undamped);
+    const auto forcing = [&](const Model& m, FullMatrixWorkspace& w, const Eigen::VectorXd& inputs) {
+      massMatrix(m, w, x, inputs);
+      return Eigen::VectorXd(w.f);
+    };
+    const Eigen::VectorXd f = forcing(model, ws, u);
+    const double inputPower = speeds.dot(f - forcing(model, ws, Eigen::VectorXd::Zero(u.size())));
+    const double damperPower = speeds.dot(f - forcing(undamped, wsUndamped, u));
+    double input = 0, damper = 0;
+    InputWork(model).powers(x, u, &input, &damper);
+    const double scale = std::abs(speeds.dot(f)) + std::abs(inputPower) + std::abs(damperPower);
+    EXPECT_NEAR(input, inputPower, 1e-12 * scale) << E::kTypeName;
+    EXPECT_NEAR(damper, damperPower, 1e-12 * scale) << E::kTypeName;
+    EXPECT_NE(input, 0) << E::kTypeName;  // the hub's force and torque at least
+  });
 }
 
 // The hold: RK4 and RKF45 sample exactly at k T, and the inputs in force change only there.

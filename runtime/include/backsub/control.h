@@ -94,11 +94,11 @@ class Controller {
 };
 
 // The work the inputs and the dampers do along a run, for the energy balance of closed-loop runs:
-// E(t) - E(0) = inputWork(t) + damperWork(t) (gravity is part of E). Each power is the
-// generalized forces' share of those loads (of M x = f, full_matrix.h: f at u minus f at u = 0,
-// and f minus f with every damper parameter zero) dotted with the generalized speeds
-// [v_BN_B; omega_BN_B; qDot]. The integrators add the powers at their stages with the stage
-// weights, so the works are integrated to the integrator's own order.
+// E(t) - E(0) = inputWork(t) + damperWork(t) (gravity is part of E). The inputs' power is the
+// external force and torque's on the hub's speeds (v_BN_B . force_B + omega_BN_B . torque_B)
+// plus every effector's actuators'; the dampers' is every effector's: each type's generated
+// loadPowers (qDot . Q of its loads of that role). The integrators add the powers at their
+// stages with the stage weights, so the works are integrated to the integrator's own order.
 // The closed-loop CSV's columns of InputWork: work() and damperWork() since t = 0, J.
 inline constexpr const char* kInputWorkColumn = "input_work";
 inline constexpr const char* kDamperWorkColumn = "damper_work";
@@ -116,9 +116,10 @@ class InputWork {
   }
   // One RK4 step of size h: the powers at its four stages, added with RK4's weights.
   void addRk4Step(double h, const std::array<double, 4>& input, const std::array<double, 4>& damper) {
-    const auto weighted = [h](const std::array<double, 4>& p) { return h / 6 * (p[0] + 2 * p[1] + 2 * p[2] + p[3]); };
-    add(weighted(input), weighted(damper));
+    add(rk4Work(h, input), rk4Work(h, damper));
   }
+  // The work over one RK4 step of size h of the powers at its four stages.
+  static double rk4Work(double h, const std::array<double, 4>& p) { return h / 6 * (p[0] + 2 * p[1] + 2 * p[2] + p[3]); }
   double work() const { return inputWork_; }
   double damperWork() const { return damperWork_; }
 

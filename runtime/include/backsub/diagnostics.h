@@ -23,6 +23,10 @@ struct Diagnostics {
 
 // Throws std::invalid_argument when x does not have model.layout().size() elements.
 Diagnostics diagnostics(const Model& model, const Eigen::VectorXd& x);
+// diagnostics(model, x).totalEnergy without the rest (the energy balance asks for it at every
+// step): the same sums, the gravity potential's center of mass from firstMoment (equal to
+// rounding). Allocation-free.
+double totalEnergy(const Model& model, const Eigen::VectorXd& x);
 
 // The conserved quantities a time history records after the state, as named columns (the CSV
 // of `backsub simulate --out`, the Python package's diagnostics): "total_energy", "H_N_0..2",

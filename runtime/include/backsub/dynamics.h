@@ -30,6 +30,7 @@ template <typename Scalar>
 struct Lanes {
   static bool any(bool b) { return b; }  // the condition holds in some lane
   static bool notPositive(const Scalar& r) { return !(r > Scalar(0)); }  // NaN included
+  static Scalar select(bool c, const Scalar& a, const Scalar& b) { return c ? a : b; }  // lane by lane
 };
 
 // A workspace's SIMD effector lanes: the parameters packed as the kernels read them, and their

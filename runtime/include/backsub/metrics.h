@@ -54,30 +54,25 @@ struct MetricRequest {
 // or a settling band that is not > 0.
 void checkMetricRequest(const MetricRequest& r, const StateLayout& layout, Eigen::Index inputs, const std::string& where);
 
-// One run's metrics, step by step. Allocation-free after construction, except that start()
-// allocates the energy balance's scratch (an InputWork, its two full-matrix workspaces) when a
-// request needs it; release() frees it.
+// One run's metrics, step by step. Allocation-free after construction. The energy balance's
+// terms (the total energy at every step, the loads' powers at every RK4 stage) are the caller's:
+// the batch rollout computes them in its lanes (detail/energy_balance.h).
 class MetricAccumulator {
  public:
-  // `model` (kept by reference) is needed by kEnergyBalanceResidual only (std::invalid_argument
-  // when such a request has none).
-  MetricAccumulator(const std::vector<MetricRequest>& requests, const ControlSettings& control, double duration,
-                    const Model* model = nullptr);
-  MetricAccumulator(MetricAccumulator&&) noexcept;
-  ~MetricAccumulator();
-  // The initial state (t = 0).
-  void start(const double* x, std::size_t stride);
-  // True when some request needs stage(): the loads' powers at the RK4 stages (kEnergyBalanceResidual).
+  MetricAccumulator(const std::vector<MetricRequest>& requests, const ControlSettings& control, double duration);
+  // The initial state (t = 0) and its total energy (read by kEnergyBalanceResidual only).
+  void start(const double* x, std::size_t stride, double energy);
+  // True when some request needs stage(): the loads' powers at the RK4 stages and the energy at
+  // every step (kEnergyBalanceResidual).
   bool needsStages() const { return energy_; }
   // With needsStages(), at each of the four RK4 stages (0..3) of the next step, in order: the
-  // stage's state x and the inputs u held over the step. Costs three full-matrix evaluations.
-  void stage(int index, const double* x, const double* u, std::size_t stride);
-  // After each step of size h ending at t with state x; u the inputs held over that step.
-  void step(double t, double h, const double* x, const double* u, std::size_t stride);
+  // inputs' and the dampers' power at the stage's state (InputWork::powers).
+  void stage(int index, double inputPower, double damperPower);
+  // After each step of size h ending at t with state x and its total energy; u the inputs held
+  // over that step.
+  void step(double t, double h, const double* x, const double* u, std::size_t stride, double energy);
   // The values in request order; saturatedTime per input (null: no limits, 0 s).
   void finish(const double* saturatedTime, double* values) const;
-  // Frees start()'s scratch (finish() still gives the values).
-  void release();
 
   // The pointing error at (t, x), degrees.
   double pointingError(double t, const double* x, std::size_t stride) const;
@@ -94,12 +89,9 @@ class MetricAccumulator {
   Eigen::Vector3d fixedReference_ = Eigen::Vector3d::Zero();
   std::vector<double> values_;  // running value per request (peaks, sums of squares, ...)
   double lastError_ = 0, lastTime_ = 0;  // the previous step's pointing error and time (settling)
-  // The energy balance: E(0) and the largest residual (the works are scratch_'s InputWork), the stages' powers.
-  const Model* model_ = nullptr;
+  // The energy balance: E(0), the works since t = 0, the largest residual, the stages' powers.
   bool energy_ = false;
-  struct Energy;
-  std::unique_ptr<Energy> scratch_;
-  double energy0_ = 0, residual_ = 0;
+  double energy0_ = 0, inputWork_ = 0, damperWork_ = 0, residual_ = 0;
   std::array<double, 4> inputPower_{}, damperPower_{};
 };
 

@@ -117,6 +117,10 @@ struct Lanes<xsimd::batch<double, A>> {
   static bool notPositive(const xsimd::batch<double, A>& r) {
     return xsimd::any(r <= xsimd::batch<double, A>(0.0));
   }
+  static xsimd::batch<double, A> select(const xsimd::batch_bool<double, A>& c, const xsimd::batch<double, A>& a,
+                                        const xsimd::batch<double, A>& b) {
+    return xsimd::select(c, a, b);
+  }
 };
 }  // namespace backsub::detail
 

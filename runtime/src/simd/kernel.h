@@ -24,13 +24,15 @@ class BatchSink {
   virtual void finish(std::size_t instance, const double* x, std::size_t stride,
                       std::int64_t failedStep) = 0;
   // With BatchJob::stepwise: the initial state, then every step's (of size h, ending at t, u
-  // the inputs held over it) of every instance still alive.
-  virtual void start(std::size_t instance, const double* x, std::size_t stride) = 0;
+  // the inputs held over it) of every instance still alive, each with its total energy (with
+  // BatchJob::stages; 0 otherwise).
+  virtual void start(std::size_t instance, const double* x, std::size_t stride, double energy) = 0;
   virtual void step(std::size_t instance, double t, double h, const double* x, const double* u,
-                    std::size_t stride) = 0;
-  // With BatchJob::stages: at each RK4 stage (0..3) of every step, before step(), the stage's
-  // state and the inputs held over the step, of every instance still alive (the energy balance).
-  virtual void stage(std::size_t instance, int index, const double* x, const double* u, std::size_t stride) = 0;
+                    std::size_t stride, double energy) = 0;
+  // With BatchJob::stages: at each RK4 stage (0..3) of every step, before step(), the inputs' and
+  // the dampers' power at the stage's state, of every instance still alive (the energy balance,
+  // computed in the lanes: detail/energy_balance.h).
+  virtual void stage(std::size_t instance, int index, double inputPower, double damperPower) = 0;
 };
 
 // The instances' controllers, on the generic side (batch.cpp: they are the scalar controllers
@@ -56,7 +58,7 @@ struct BatchJob {
   BatchSink* sink = nullptr;
   BatchControl* control = nullptr;  // null: every instance open loop
   bool stepwise = false;            // call sink->start and sink->step (the metrics)
-  bool stages = false;              // and sink->stage (with stepwise)
+  bool stages = false;              // and sink->stage, and the energies (with stepwise)
   std::atomic<std::size_t>* nextGroup = nullptr;  // lane groups are taken in this order
   std::atomic<bool>* stopped = nullptr;
 };

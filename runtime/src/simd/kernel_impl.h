@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <vector>
 
+#include <backsub/detail/energy_balance.h>
 #include <backsub/detail/rk4.h>
 #include <backsub/dynamics.h>
 #include <backsub/mrp.h>
@@ -131,21 +132,29 @@ void runGroup(const BatchJob& job, unsigned worker, std::size_t first) {
       job.sink->output(worker, first + l, k, laneStates() + l, inputLanes.data() + l, W, failedStep[l] == 0);
     }
   };
-  // The stages' states lane by lane, for the sink's stage() (the energy balance's powers).
-  std::vector<double> stageLanes(job.stages ? static_cast<std::size_t>(n) * W : 0);
+  // The energy balance's terms (job.stages), in the lanes: the loads' powers at every stage (ws's
+  // parameters hold u's actuator entries after the derivative call) and the energy after every step.
+  std::array<double, W> energy{}, inputPower, damperPower;
+  const auto energies = [&] {
+    if (job.stages) totalEnergy(model, x).store_unaligned(energy.data());
+  };
   int stage = 0;
   const auto f = [&](const V& in, V* out) {
     derivatives(model, ws, in, u, out);
     if (!job.stages) return;
-    store(in, &stageLanes);
+    B input, damper;
+    loadPowers(model, ws.inputs, in, u, &input, &damper);
+    input.store_unaligned(inputPower.data());
+    damper.store_unaligned(damperPower.data());
     for (std::size_t l = 0; l < count; ++l) {
-      if (failedStep[l] == 0) job.sink->stage(first + l, stage, stageLanes.data() + l, inputLanes.data() + l, W);
+      if (failedStep[l] == 0) job.sink->stage(first + l, stage, inputPower[l], damperPower[l]);
     }
     ++stage;
   };
 
   if (job.stepwise) {
-    for (std::size_t l = 0; l < count; ++l) job.sink->start(first + l, laneStates() + l, W);
+    energies();
+    for (std::size_t l = 0; l < count; ++l) job.sink->start(first + l, laneStates() + l, W, energy[l]);
   }
   if (controlled) sampleDue(0, 0.0);
   deliver(0);
@@ -175,8 +184,9 @@ void runGroup(const BatchJob& job, unsigned worker, std::size_t first) {
     }
     const double t = rk4StepEndTime(i, job.steps, job.dt, job.duration);
     if (job.stepwise) {  // before the sample at t: u is what was held over the step
+      energies();
       for (std::size_t l = 0; l < count; ++l) {
-        if (failedStep[l] == 0) job.sink->step(first + l, t, h, laneStates() + l, inputLanes.data() + l, W);
+        if (failedStep[l] == 0) job.sink->step(first + l, t, h, laneStates() + l, inputLanes.data() + l, W, energy[l]);
       }
     }
     if (controlled) sampleDue(i, t);
