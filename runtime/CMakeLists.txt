@@ -22,11 +22,20 @@ set_target_properties(backsub PROPERTIES EXPORT_NAME backsub)
 # time (simd.h, docs/simd-dispatch.md). Each file renames xsimd's namespace, so that no inline
 # function of xsimd compiled for AVX2 can be the copy the linker keeps for another file; Eigen's
 # alignment stays that of the generic files (16 bytes), so that every type both kinds of file see
-# has one layout. No FMA contraction: every target computes the same bits. The targets are
-# collected in the global property BACKSUB_SIMD_KERNEL_TARGETS, which the tests iterate.
+# has one layout. No FMA contraction (CONTRACT: -ffp-contract=fast instead, for the one object
+# whose results are not promised bit for bit): every target's batch computes the same bits. The
+# targets are collected in the global property BACKSUB_SIMD_KERNEL_TARGETS (OBJECT_ONLY: a file
+# that is part of another target's table, not a target), every object in
+# BACKSUB_SIMD_KERNEL_OBJECTS; the tests iterate them.
 function(backsub_simd_kernel arch flags)
+  cmake_parse_arguments(PARSE_ARGV 2 KERNEL "OBJECT_ONLY;CONTRACT" "" "")
   add_library(backsub_simd_${arch} OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/src/simd/kernel_${arch}.cpp)
-  target_compile_options(backsub_simd_${arch} PRIVATE ${flags} -ffp-contract=off)
+  if(KERNEL_CONTRACT)
+    set(_contract -ffp-contract=fast)
+  else()
+    set(_contract -ffp-contract=off)
+  endif()
+  target_compile_options(backsub_simd_${arch} PRIVATE ${flags} ${_contract})
   target_compile_definitions(backsub_simd_${arch} PRIVATE
     xsimd=backsub_xsimd_${arch} ${BACKSUB_EIGEN_ABI})
   target_link_libraries(backsub_simd_${arch} PRIVATE backsub::generated Eigen3::Eigen xsimd)
@@ -34,8 +43,13 @@ function(backsub_simd_kernel arch flags)
   set_target_properties(backsub_simd_${arch} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   backsub_strict_warnings(backsub_simd_${arch})
   target_sources(backsub PRIVATE $<TARGET_OBJECTS:backsub_simd_${arch}>)
-  set_property(GLOBAL APPEND PROPERTY BACKSUB_SIMD_KERNEL_TARGETS ${arch})
+  set_property(GLOBAL APPEND PROPERTY BACKSUB_SIMD_KERNEL_OBJECTS ${arch})
+  if(NOT KERNEL_OBJECT_ONLY)
+    set_property(GLOBAL APPEND PROPERTY BACKSUB_SIMD_KERNEL_TARGETS ${arch})
+  endif()
 endfunction()
 backsub_simd_kernel(sse2 -msse2)
 backsub_simd_kernel(avx2 -mavx2)
+# AVX2's effector lanes (simd.cpp joins them to the batch rollout of kernel_avx2.cpp).
+backsub_simd_kernel(avx2_fma "-mavx2;-mfma" OBJECT_ONLY CONTRACT)
 target_link_libraries(backsub PRIVATE Threads::Threads)

@@ -13,12 +13,30 @@
 namespace backsub {
 
 namespace detail {
-// Each defined by its kernel_<arch>.cpp (BACKSUB_KERNEL_TABLE).
+// Each defined by its kernel_<arch>.cpp (BACKSUB_KERNEL_TABLE and its half tables).
 extern const SimdKernels kSse2Kernels;
-extern const SimdKernels kAvx2Kernels;
+extern const SimdKernels kAvx2BatchKernels;    // kernel_avx2.cpp: the batch rollout, no FMA
+extern const SimdKernels kAvx2FmaLaneKernels;  // kernel_avx2_fma.cpp: the effector lanes, FMA
 }  // namespace detail
 
 namespace {
+// AVX2's table: the batch rollout without FMA, so that its bits stay SSE2's, and the effector lanes
+// with FMA. On the rare CPU with AVX2 and no FMA the lanes are SSE2's (two at a time, the same
+// results to rounding): an AVX2 copy without FMA would add its whole compile time for them.
+// Joined at first use, after every table's constant initialization.
+const detail::SimdKernels* avx2Kernels() {
+  static const detail::SimdKernels joined = [] {
+    const detail::SimdKernels& lanes =
+        __builtin_cpu_supports("fma") != 0 ? detail::kAvx2FmaLaneKernels : detail::kSse2Kernels;
+    detail::SimdKernels k = detail::kAvx2BatchKernels;
+    k.effectorLaneSums = lanes.effectorLaneSums;
+    k.effectorLaneAccelerations = lanes.effectorLaneAccelerations;
+    k.laneSinCos = lanes.laneSinCos;
+    return k;
+  }();
+  return &joined;
+}
+
 struct TargetRow {
   const char* name;
   bool (*supported)();                  // this CPU and operating system run it
@@ -34,7 +52,7 @@ std::optional<TargetRow> rowOf(SimdTarget target) {
     case SimdTarget::kScalar: return TargetRow{"scalar", [] { return true; }, nullptr};
     case SimdTarget::kSse2: return TargetRow{"sse2", [] { return true; }, &detail::kSse2Kernels};  // part of x86-64
     case SimdTarget::kAvx2:
-      return TargetRow{"avx2", [] { return __builtin_cpu_supports("avx2") != 0; }, &detail::kAvx2Kernels};
+      return TargetRow{"avx2", [] { return __builtin_cpu_supports("avx2") != 0; }, avx2Kernels()};
   }
   return std::nullopt;
 }

@@ -45,7 +45,8 @@ target_compile_definitions(linearize_tests PRIVATE BACKSUB_SOURCE_DIR="${PROJECT
 
 # Every kernel object shares no VEX-encoded (AVX) code with generic files (docs/simd-dispatch.md).
 get_property(_simd_kernel_targets GLOBAL PROPERTY BACKSUB_SIMD_KERNEL_TARGETS)
-foreach(arch ${_simd_kernel_targets})
+get_property(_simd_kernel_objects GLOBAL PROPERTY BACKSUB_SIMD_KERNEL_OBJECTS)
+foreach(arch ${_simd_kernel_objects})
   add_test(NAME runtime.simd_kernel_isolation_${arch}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_kernel_isolation.sh
                    $<TARGET_OBJECTS:backsub_simd_${arch}> backsub_xsimd_${arch})

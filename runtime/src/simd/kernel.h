@@ -124,12 +124,37 @@ const SimdKernels& kernelsFor(SimdTarget target);
 // and effector_lanes.h), ARCH the xsimd architecture. The entry points have internal linkage, so
 // that none is a weak symbol another file could share (rule 1 of docs/simd-dispatch.md).
 #define BACKSUB_KERNEL_TABLE(ARCH, Name)                                                          \
+  BACKSUB_BATCH_ENTRY_POINT(ARCH)                                                                \
+  BACKSUB_LANE_ENTRY_POINTS(ARCH)                                                                \
+  namespace backsub::detail {                                                                    \
+  extern const SimdKernels Name; /* external linkage: simd.cpp's table points at it */           \
+  const SimdKernels Name = {static_cast<int>(KernelBatch::size), &kernelRunBatchGroups,          \
+                            &kernelEffectorLaneSums, &kernelEffectorLaneAccelerations,           \
+                            &kernelLaneSinCos};                                                  \
+  }
+// Half tables, for a target whose batch rollout and effector lanes are compiled with different
+// flags (AVX2: the lanes with FMA in kernel_avx2_fma.cpp, the batch without; simd.cpp joins the
+// halves). A half table's other entries are null: it is never returned by kernelsFor itself.
+#define BACKSUB_BATCH_KERNEL_TABLE(ARCH, Name)                                                    \
+  BACKSUB_BATCH_ENTRY_POINT(ARCH)                                                                \
+  namespace backsub::detail {                                                                    \
+  extern const SimdKernels Name;                                                                 \
+  const SimdKernels Name = {static_cast<int>(KernelBatch::size), &kernelRunBatchGroups, nullptr,  \
+                            nullptr, nullptr};                                                   \
+  }
+#define BACKSUB_LANE_KERNEL_TABLE(ARCH, Name)                                                     \
+  BACKSUB_LANE_ENTRY_POINTS(ARCH)                                                                \
+  namespace backsub::detail {                                                                    \
+  extern const SimdKernels Name;                                                                 \
+  const SimdKernels Name = {static_cast<int>(KernelBatch::size), nullptr, &kernelEffectorLaneSums, \
+                            &kernelEffectorLaneAccelerations, &kernelLaneSinCos};                \
+  }
+// The entry points themselves; a half table's file instantiates only its half (the effector lanes
+// are most of a kernel file's compile time).
+#define BACKSUB_LANE_ENTRY_POINTS(ARCH)                                                           \
   namespace backsub::detail {                                                                    \
   namespace {                                                                                    \
   using KernelBatch = xsimd::batch<double, ARCH>;                                                \
-  void kernelRunBatchGroups(const BatchJob& job, unsigned worker) {                              \
-    runGroups<KernelBatch>(job, worker);                                                         \
-  }                                                                                              \
   void kernelEffectorLaneSums(const LaneInput& in, double* sums) {                               \
     effectorLaneSums<KernelBatch>(in, sums);                                                     \
   }                                                                                              \
@@ -140,10 +165,15 @@ const SimdKernels& kernelsFor(SimdTarget target);
     laneSinCos<KernelBatch>(angle, n, sin, cos);                                                 \
   }                                                                                              \
   }                                                                                              \
-  extern const SimdKernels Name; /* external linkage: simd.cpp's table points at it */           \
-  const SimdKernels Name = {static_cast<int>(KernelBatch::size), &kernelRunBatchGroups,          \
-                            &kernelEffectorLaneSums, &kernelEffectorLaneAccelerations,           \
-                            &kernelLaneSinCos};                                                  \
+  }
+#define BACKSUB_BATCH_ENTRY_POINT(ARCH)                                                           \
+  namespace backsub::detail {                                                                    \
+  namespace {                                                                                    \
+  using KernelBatch = xsimd::batch<double, ARCH>;                                                \
+  void kernelRunBatchGroups(const BatchJob& job, unsigned worker) {                              \
+    runGroups<KernelBatch>(job, worker);                                                         \
+  }                                                                                              \
+  }                                                                                              \
   }
 
 }  // namespace backsub::detail
