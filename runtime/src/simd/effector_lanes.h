@@ -17,6 +17,8 @@
 #include <string>
 #include <type_traits>
 
+#include <immintrin.h>  // every width's intrinsics: xsimd includes only its own target's
+
 #include <backsub/model.h>
 
 #include "batch_scalar.h"
@@ -34,6 +36,47 @@ auto liveLanes(std::size_t live) {
   std::array<double, B::size> index;
   for (std::size_t l = 0; l < B::size; ++l) index[l] = static_cast<double>(l);
   return B::load_unaligned(index.data()) < B(static_cast<double>(live));
+}
+
+// W scalars at x[at[0]], .., x[at[W - 1]] as one batch, built in registers: a scalar store per lane
+// and a vector load of the stores would stall on store forwarding.
+template <class B>
+B fromLanes(const double* x, const std::ptrdiff_t* at) {
+  if constexpr (B::size == 4) {
+    return _mm256_set_pd(x[at[3]], x[at[2]], x[at[1]], x[at[0]]);
+  } else {
+    static_assert(B::size == 2, "a register of 2 or 4 doubles");
+    return _mm_set_pd(x[at[1]], x[at[0]]);
+  }
+}
+
+// The coordinates and rates of effectors first.. of a type whose state starts at x: effector i's
+// N coordinates at x[2 N i], its rates just after them. Lanes from `live` on are effector first's,
+// as its group's padding is (lane_storage.h).
+template <class B, int N, class Coords>
+void loadCoordinates(const double* x, std::size_t first, std::size_t live, Coords* q, Coords* qDot) {
+  constexpr std::size_t W = B::size;
+  const double* at0 = x + 2 * N * static_cast<std::ptrdiff_t>(first);
+  if constexpr (N == 1) {
+    if (live == W) {  // [q0 r0 q1 r1 ..]: whole registers, deinterleaved
+      if constexpr (W == 4) {
+        const __m256d lo = _mm256_loadu_pd(at0), hi = _mm256_loadu_pd(at0 + 4);
+        (*q)(0) = _mm256_permute4x64_pd(_mm256_unpacklo_pd(lo, hi), 0xd8);
+        (*qDot)(0) = _mm256_permute4x64_pd(_mm256_unpackhi_pd(lo, hi), 0xd8);
+      } else {
+        const __m128d lo = _mm_loadu_pd(at0), hi = _mm_loadu_pd(at0 + 2);
+        (*q)(0) = _mm_unpacklo_pd(lo, hi);
+        (*qDot)(0) = _mm_unpackhi_pd(lo, hi);
+      }
+      return;
+    }
+  }
+  std::array<std::ptrdiff_t, W> at;
+  for (std::size_t l = 0; l < W; ++l) at[l] = 2 * N * static_cast<std::ptrdiff_t>(l < live ? l : 0);
+  for (int c = 0; c < N; ++c) {
+    (*q)(c) = fromLanes<B>(at0 + c, at.data());
+    (*qDot)(c) = fromLanes<B>(at0 + N + c, at.data());
+  }
 }
 
 // A lane group (EffectorLanes::groups, lane_storage.h) is, byte for byte, T's Params then Constants
@@ -89,16 +132,7 @@ void typeLaneSums(const LaneInput& in, const LaneBlock& blk, const Eigen::Matrix
     const GroupView<B, T> group(blk, first);
     const std::size_t live = std::min(W, blk.count - first);
     typename Type::Coords q, qDot;
-    for (int c = 0; c < N; ++c) {
-      std::array<double, W> qs, rs;
-      for (std::size_t l = 0; l < W; ++l) {
-        const std::ptrdiff_t at = blk.state + 2 * N * static_cast<std::ptrdiff_t>(first + (l < live ? l : 0));
-        qs[l] = in.x[at + c];
-        rs[l] = in.x[at + N + c];
-      }
-      q(c) = B::load_unaligned(qs.data());
-      qDot(c) = B::load_unaligned(rs.data());
-    }
+    loadCoordinates<B, N>(in.x + blk.state, first, live, &q, &qDot);
     gen::BackSubTerms<B, N> t;
     Type::backSubstitution(*group.p, *group.k, q, qDot, omega, &t);
 
@@ -120,15 +154,25 @@ void effectorLaneSums(const LaneInput& in, double* sums) {
   const Eigen::Matrix<B, 3, 1> omega(B(in.x[StateLayout::kRate]), B(in.x[StateLayout::kRate + 1]),
                                      B(in.x[StateLayout::kRate + 2]));
   LaneSums<B> lanes;
-  lanes.fill(B(-0.0));
+#pragma GCC unroll 28
+  for (std::size_t i = 0; i < lanes.size(); ++i) lanes[i] = B(-0.0);
   forEachEffectorType([&](auto tag) {
     using Tag = decltype(tag);
     const LaneBlock& blk = in.blocks[blockOf<Tag::template Type>()];
     if (blk.count > 0) typeLaneSums<B, Tag::template Type>(in, blk, omega, &lanes);
   });
-  std::array<double, std::tuple_size_v<LaneSums<B>>> total;
-  for (std::size_t i = 0; i < total.size(); i += B::size) xsimd::haddp(&lanes[i]).store_unaligned(&total[i]);
-  for (std::size_t i = 0; i < kHubSumEntries; ++i) sums[i] += total[i];
+  // Each register's lane sums are added to sums as a register; the entries past kHubSumEntries
+  // (the padding to whole registers) one by one, as sums has none there.
+  constexpr std::size_t kWhole = kHubSumEntries / B::size * B::size;
+#pragma GCC unroll 7
+  for (std::size_t i = 0; i < kWhole; i += B::size) {
+    (xsimd::haddp(&lanes[i]) + B::load_unaligned(sums + i)).store_unaligned(sums + i);
+  }
+  if constexpr (kWhole < kHubSumEntries) {
+    std::array<double, B::size> tail;
+    xsimd::haddp(&lanes[kWhole]).store_unaligned(tail.data());
+    for (std::size_t i = kWhole; i < kHubSumEntries; ++i) sums[i] += tail[i - kWhole];
+  }
 }
 
 template <class B>
@@ -146,11 +190,18 @@ void effectorLaneAccelerations(const LaneInput& in, const double* hubAcc, double
       for (int c = 0; c < N; ++c) {
         // ab is N x 6 column-major: entry (c, j) at c + N j.
         B v = B::load_unaligned(terms + c * W) * h[0];
+#pragma GCC unroll 5
         for (int j = 1; j < 6; ++j) v += B::load_unaligned(terms + (c + N * j) * W) * h[static_cast<std::size_t>(j)];
         v += B::load_unaligned(terms + (6 * N + c) * W);
         double* to = acc + blk.acceleration + N * static_cast<std::ptrdiff_t>(first) + c;
         if (N == 1 && live == W) {  // consecutive effectors' accelerations are adjacent
           v.store_unaligned(to);
+        } else if (N == 1) {  // the same, masked (a copy loop of the lanes becomes a memcpy call)
+          if constexpr (W == 4) {
+            _mm256_maskstore_pd(to, _mm256_castpd_si256(liveLanes<B>(live)), v);
+          } else {
+            _mm_store_sd(to, v);  // live == 1
+          }
         } else {
           std::array<double, W> out;
           v.store_unaligned(out.data());
