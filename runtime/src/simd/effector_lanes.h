@@ -105,10 +105,11 @@ struct GroupView {
       });
     }
   }
-  static void checkLayout(const LaneBlock& blk) {  // the in-place reading's premise
-    if (sizeof(Params) != blk.paramEntries * sizeof(B) ||
-        sizeof(Constants) != (blk.entries - blk.paramEntries) * sizeof(B) ||
-        reinterpret_cast<std::uintptr_t>(blk.lanes) % alignof(B) != 0) {
+  static void checkLayout(const LaneBlock& blk) {  // the in-place reading's and the terms' premise
+    if ((kInPlace && (sizeof(Params) != blk.paramEntries * sizeof(B) ||
+                      sizeof(Constants) != (blk.entries - blk.paramEntries) * sizeof(B) ||
+                      reinterpret_cast<std::uintptr_t>(blk.lanes) % alignof(B) != 0)) ||
+        reinterpret_cast<std::uintptr_t>(blk.terms) % alignof(B) != 0) {
       throw std::logic_error(std::string(T<double>::kTypeName) + ": lane group layout differs from its batch types");
     }
   }
@@ -120,6 +121,79 @@ struct GroupView {
   const Constants* k;
 };
 
+// The terms of effectors first.. (a register's worth) in the block's scratch: written by the
+// generated function in phase 1, summed from there, and ab and c read back in phase 2.
+template <class B, int N>
+gen::BackSubTerms<B, N>* laneTerms(const LaneBlock& blk, std::size_t first) {
+  static_assert(sizeof(gen::BackSubTerms<B, N>) == laneTermsPerEffector(N) * sizeof(B),
+                "a register's BackSubTerms fills the scratch lane_storage.h sizes for it");
+  return std::launder(reinterpret_cast<gen::BackSubTerms<B, N>*>(blk.terms + first * laneTermsPerEffector(N)));
+}
+
+// Where forEachSummedEntry's entries lie in a gen::BackSubTerms<S, N>, in scalars: its members
+// in their order (ab, c, A, B, C, D, vecTrans, vecRot), matrices column-major. As constants, so
+// that the sums below address them directly; addTypeSums checks them against the members
+// (a comparison of constants, which the compiler removes).
+template <int N>
+constexpr std::array<int, kHubSumEntries> summedEntryPlaces() {
+  std::array<int, kHubSumEntries> at{};
+  const int a = 7 * N, b = a + 9, d = b + 18, vecTrans = d + 9, vecRot = vecTrans + 3;
+  int k = 0;
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i <= j; ++i) at[static_cast<std::size_t>(k++)] = a + i + 3 * j;
+  }
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i <= j; ++i) at[static_cast<std::size_t>(k++)] = d + i + 3 * j;
+  }
+  for (int i = 0; i < 9; ++i) at[static_cast<std::size_t>(k++)] = b + i;
+  for (int i = 0; i < 3; ++i) at[static_cast<std::size_t>(k++)] = vecTrans + i;
+  for (int i = 0; i < 3; ++i) at[static_cast<std::size_t>(k++)] = vecRot + i;
+  return at;
+}
+
+// Entries c0.. (kChunk of them) of every register's terms added to s, in register order: the
+// order of one sum per register, with the accumulators in registers over all of the type's
+// registers instead of a load and a store of each per register.
+template <class B, int N, std::size_t C0, std::size_t kChunk>
+[[gnu::always_inline]] inline void addSummedChunk(const B* first, std::size_t full, std::size_t registers,
+                                                  std::size_t live, B* s) {
+  constexpr std::array<int, kHubSumEntries> kAt = summedEntryPlaces<N>();
+  constexpr std::size_t kStride = sizeof(gen::BackSubTerms<B, N>) / sizeof(B);
+  std::array<B, kChunk> a;
+#pragma GCC unroll 16
+  for (std::size_t k = 0; k < kChunk; ++k) a[k] = s[C0 + k];
+  const B* r = first;
+  for (std::size_t g = 0; g < full; ++g, r += kStride) {
+#pragma GCC unroll 16
+    for (std::size_t k = 0; k < kChunk; ++k) a[k] += r[kAt[C0 + k]];
+  }
+  if (full < registers) {  // the last register's padding lanes are not summed
+    const auto mask = liveLanes<B>(live);
+#pragma GCC unroll 16
+    for (std::size_t k = 0; k < kChunk; ++k) a[k] += xsimd::select(mask, r[kAt[C0 + k]], B(-0.0));
+  }
+#pragma GCC unroll 16
+  for (std::size_t k = 0; k < kChunk; ++k) s[C0 + k] = a[k];
+}
+
+template <class B, int N>
+void addTypeSums(const LaneBlock& blk, B* s) {
+  constexpr std::size_t W = B::size;
+  const std::size_t registers = (blk.count + W - 1) / W;
+  const std::size_t live = blk.count - (registers - 1) * W;  // in the last register
+  const std::size_t full = live == W ? registers : registers - 1;
+  const gen::BackSubTerms<B, N>* t = laneTerms<B, N>(blk, 0);
+  const B* first = reinterpret_cast<const B*>(t);
+  constexpr std::array<int, kHubSumEntries> kAt = summedEntryPlaces<N>();
+  forEachSummedEntry(*t, [&](const B& v, int i) {
+    if (&v - first != kAt[static_cast<std::size_t>(i)]) throw std::logic_error("BackSubTerms: members moved");
+  });
+  // Three chunks of 9 accumulators: with the mask and a term, what 16 registers hold.
+  addSummedChunk<B, N, 0, 9>(first, full, registers, live, s);
+  addSummedChunk<B, N, 9, 9>(first, full, registers, live, s);
+  addSummedChunk<B, N, 18, 9>(first, full, registers, live, s);
+}
+
 template <class B, template <typename> class T>
 void typeLaneSums(const LaneInput& in, const LaneBlock& blk, const Eigen::Matrix<B, 3, 1>& omega,
                   LaneSums<B>* sums) {
@@ -127,26 +201,16 @@ void typeLaneSums(const LaneInput& in, const LaneBlock& blk, const Eigen::Matrix
   constexpr int N = Type::kNumCoords;
   constexpr std::size_t W = B::size;
   static_assert(kLaneGroup % W == 0, "a lane group holds whole registers");
-  if constexpr (GroupView<B, T>::kInPlace) GroupView<B, T>::checkLayout(blk);
+  GroupView<B, T>::checkLayout(blk);
   for (std::size_t first = 0; first < blk.count; first += W) {
     const GroupView<B, T> group(blk, first);
     const std::size_t live = std::min(W, blk.count - first);
     typename Type::Coords q, qDot;
     loadCoordinates<B, N>(in.x + blk.state, first, live, &q, &qDot);
-    gen::BackSubTerms<B, N> t;
-    Type::backSubstitution(*group.p, *group.k, q, qDot, omega, &t);
-
-    B* s = sums->data();
-    if (live == W) {
-      forEachSummedEntry(t, [&](const B& v, int i) { s[i] += v; });
-    } else {
-      const auto mask = liveLanes<B>(live);
-      forEachSummedEntry(t, [&](const B& v, int i) { s[i] += xsimd::select(mask, v, B(-0.0)); });
-    }
-    double* out = blk.terms + first * kLaneTermsPerCoordinate * N;  // this group's ab then c, W lanes per entry
-    for (Eigen::Index i = 0; i < t.ab.size(); ++i) t.ab.data()[i].store_unaligned(out + i * W);
-    for (int i = 0; i < N; ++i) t.c(i).store_unaligned(out + (6 * N + i) * W);
+    auto* t = new (laneTerms<B, N>(blk, first)) gen::BackSubTerms<B, N>;
+    Type::backSubstitution(*group.p, *group.k, q, qDot, omega, t);
   }
+  addTypeSums<B, N>(blk, sums->data());
 }
 
 template <class B>
@@ -185,14 +249,13 @@ void effectorLaneAccelerations(const LaneInput& in, const double* hubAcc, double
     constexpr int N = Tag::template Type<double>::kNumCoords;
     const LaneBlock& blk = in.blocks[blockOf<Tag::template Type>()];
     for (std::size_t first = 0; first < blk.count; first += W) {
-      const double* terms = blk.terms + first * kLaneTermsPerCoordinate * N;
+      const gen::BackSubTerms<B, N>& t = *laneTerms<B, N>(blk, first);
       const std::size_t live = std::min(W, blk.count - first);
       for (int c = 0; c < N; ++c) {
-        // ab is N x 6 column-major: entry (c, j) at c + N j.
-        B v = B::load_unaligned(terms + c * W) * h[0];
+        B v = t.ab(c, 0) * h[0];
 #pragma GCC unroll 5
-        for (int j = 1; j < 6; ++j) v += B::load_unaligned(terms + (c + N * j) * W) * h[static_cast<std::size_t>(j)];
-        v += B::load_unaligned(terms + (6 * N + c) * W);
+        for (int j = 1; j < 6; ++j) v += t.ab(c, j) * h[static_cast<std::size_t>(j)];
+        v += t.c(c);
         double* to = acc + blk.acceleration + N * static_cast<std::ptrdiff_t>(first) + c;
         if (N == 1 && live == W) {  // consecutive effectors' accelerations are adjacent
           v.store_unaligned(to);

@@ -70,7 +70,7 @@ struct LaneBlock {
   std::size_t count = 0;          // effectors of this type
   std::ptrdiff_t state = 0;         // state index of the first effector's coordinates
   std::ptrdiff_t acceleration = 0;  // acceleration index of the first effector's first coordinate
-  double* terms = nullptr;  // scratch for ab and c: laneTermsSize(count, numCoords) doubles
+  double* terms = nullptr;  // the kernels' terms scratch: laneTermsSize(count, numCoords) doubles
 };
 struct LaneInput {
   const double* x = nullptr;  // the state vector

@@ -18,8 +18,13 @@ namespace backsub::detail {
 // Effectors per structure-of-arrays group: the doubles of the widest SIMD target (AVX2).
 inline constexpr std::size_t kLaneGroup = 4;
 inline constexpr std::size_t kLaneAlignment = 64;  // a cache line; a multiple of every register
-// The kernels keep, per coordinate, ab's row (6 doubles: [rDDot; omegaDot]) and c (1).
+// The kernels keep each register's whole gen::BackSubTerms (effector_lanes.h), per lane: per
+// coordinate ab's row (6 doubles: [rDDot; omegaDot]) and c (1), and A, B, C, D, vecTrans and vecRot.
 inline constexpr std::size_t kLaneTermsPerCoordinate = 6 + 1;
+inline constexpr std::size_t kLaneTermsPerEffector = 4 * 9 + 3 + 3;
+inline constexpr std::size_t laneTermsPerEffector(int numCoords) {
+  return kLaneTermsPerEffector + kLaneTermsPerCoordinate * static_cast<std::size_t>(numCoords);
+}
 
 // Where entry `entry` of effector `index` lives in its type's groups (`entries` per effector,
 // laneScalars): its group, then the entry's kLaneGroup lanes, then its lane.
@@ -69,11 +74,11 @@ std::size_t laneParamScalars() {
       decltype(std::declval<typename T<double>::Constants>().c)::RowsAtCompileTime);
 }
 
-// Doubles of the ab and c scratch for `count` effectors of `numCoords` coordinates, in whole
-// lane groups.
+// Doubles of the terms scratch for `count` effectors of `numCoords` coordinates, in whole lane
+// groups (so that every type's part starts at a register's alignment).
 inline std::size_t laneTermsSize(std::size_t count, int numCoords) {
   const std::size_t groups = (count + kLaneGroup - 1) / kLaneGroup;
-  return groups * kLaneGroup * kLaneTermsPerCoordinate * static_cast<std::size_t>(numCoords);
+  return groups * kLaneGroup * laneTermsPerEffector(numCoords);
 }
 
 // One workspace's lanes. Each type's `groups`: groups of kLaneGroup effectors, each group every
@@ -83,7 +88,9 @@ inline std::size_t laneTermsSize(std::size_t count, int numCoords) {
 // before each call (dynamics_lanes.cpp), which is why every workspace has its own copy.
 struct EffectorLanes {
   std::array<std::vector<double, LaneAllocator<double>>, StateLayout::kNumBlocks> groups;
-  std::vector<double> terms;  // every type's ab and c scratch, block b's from termsOffset[b]
+  // Every type's terms scratch, block b's from termsOffset[b], at kLaneAlignment: the kernels
+  // place batches there.
+  std::vector<double, LaneAllocator<double>> terms;
   std::array<std::size_t, StateLayout::kNumBlocks> termsOffset{};
   std::array<LaneBlock, StateLayout::kNumBlocks> blocks;  // what the kernels read: into the above
 
