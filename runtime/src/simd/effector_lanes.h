@@ -54,7 +54,7 @@ B fromLanes(const double* x, const std::ptrdiff_t* at) {
 // N coordinates at x[2 N i], its rates just after them. Lanes from `live` on are effector first's,
 // as its group's padding is (lane_storage.h).
 template <class B, int N, class Coords>
-void loadCoordinates(const double* x, std::size_t first, std::size_t live, Coords* q, Coords* qDot) {
+[[gnu::always_inline]] inline void loadCoordinates(const double* x, std::size_t first, std::size_t live, Coords* q, Coords* qDot) {
   constexpr std::size_t W = B::size;
   const double* at0 = x + 2 * N * static_cast<std::ptrdiff_t>(first);
   if constexpr (N == 1) {
