@@ -28,16 +28,10 @@ EffectorLanesHandle::~EffectorLanesHandle() { delete p_; }
 }  // namespace detail
 
 namespace {
-// The kernels sum A's and D's upper triangles and B (kernel.h): the other entries follow.
-void mirrorSummedEntries(detail::HubSums<double>* s) {
-  s->A.triangularView<Eigen::StrictlyLower>() = s->A.transpose();
-  s->D.triangularView<Eigen::StrictlyLower>() = s->D.transpose();
-  s->C = s->B.transpose();
-}
-
 // Writes u's actuator entries into their lanes (the scalar path's applyInputs, for the lanes).
 void applyLaneInputs(const Model& model, detail::EffectorLanes& lanes, const Eigen::VectorXd& u) {
   const InputLayout& L = model.inputs();
+  if (L.size() == InputLayout::kNumLoads) return;  // no actuators: nothing to write
   forEachEffectorType([&](auto tag) {
     using Tag = decltype(tag);
     constexpr int b = detail::blockOf<Tag::template Type>();
@@ -70,24 +64,18 @@ void accelerations(const Model& model, Workspace& ws, const Eigen::VectorXd& x, 
 
   // The hub's own terms and the loads, then every effector's from the kernel.
   const auto& hub = model.store<gen::Hub>();
-  auto& hubTerms = std::get<0>(ws.backSub)[0];
+  detail::HubSums<double> sum;
   gen::Hub<double>::backSubstitution(hub.params[0], hub.constants[0], gen::Hub<double>::Coords(),
                                      gen::Hub<double>::Coords(),
-                                     x.segment<3>(StateLayout::kRate), &hubTerms);
-  detail::HubSums<double> sum;
-  sum.A = hubTerms.A;
-  sum.B = hubTerms.B;
-  sum.C = hubTerms.C;
-  sum.D = hubTerms.D;
-  sum.vecTrans = u.segment<3>(InputLayout::kForce) + hubTerms.vecTrans;
-  sum.vecRot = u.segment<3>(InputLayout::kTorque) + hubTerms.vecRot;
+                                     x.segment<3>(StateLayout::kRate), &sum);
+  sum.vecTrans += u.segment<3>(InputLayout::kForce);
+  sum.vecRot += u.segment<3>(InputLayout::kTorque);
 
   const detail::LaneInput in{x.data(), lanes.blocks.data()};
   std::array<double, detail::kHubSumEntries> sums;
   detail::forEachSummedEntry(sum, [&](const double& v, int i) { sums[static_cast<std::size_t>(i)] = v; });
   kernels.effectorLaneSums(in, sums.data());
   detail::forEachSummedEntry(sum, [&](double& v, int i) { v = sums[static_cast<std::size_t>(i)]; });
-  mirrorSummedEntries(&sum);
 
   const Eigen::Matrix<double, 6, 1> hubAcc = detail::solveHub(sum);
   ws.acc.head<6>() = hubAcc;

@@ -24,17 +24,22 @@ std::vector<ActuatorScalar> actuatorScalarsOf() {
   return out;
 }
 
+using ActuatorTable = std::array<std::vector<ActuatorScalar>, StateLayout::kNumBlocks>;
+// Out of line, so that actuatorScalars (called by every derivative call with actuators) is a
+// guard check and an index, without the register saves of an inlined initialisation.
+[[gnu::noinline]] ActuatorTable makeActuatorTable() {
+  ActuatorTable t;
+  forEachEffectorType([&](auto tag) {
+    using Tag = decltype(tag);
+    t[static_cast<std::size_t>(blockOf<Tag::template Type>())] = actuatorScalarsOf<Tag::template Type>();
+  });
+  return t;
+}
+
 }  // namespace
 
 const std::vector<ActuatorScalar>& actuatorScalars(int block) {
-  static const std::array<std::vector<ActuatorScalar>, StateLayout::kNumBlocks> table = [] {
-    std::array<std::vector<ActuatorScalar>, StateLayout::kNumBlocks> t;
-    forEachEffectorType([&](auto tag) {
-      using Tag = decltype(tag);
-      t[static_cast<std::size_t>(blockOf<Tag::template Type>())] = actuatorScalarsOf<Tag::template Type>();
-    });
-    return t;
-  }();
+  static const ActuatorTable table = makeActuatorTable();
   return table[static_cast<std::size_t>(block)];
 }
 }  // namespace detail

@@ -9,7 +9,6 @@
 // equations are written here: every term comes from the generated headers.
 
 #include <Eigen/Core>
-#include <Eigen/LU>  // the closed-form 3x3 inverse
 #include <array>
 #include <stdexcept>
 #include <string>
@@ -138,12 +137,15 @@ void stateDerivative(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
                      const VectorX<Scalar>& acc, VectorX<Scalar>* xDot);
 
 namespace detail {
-// The hub's blocks: every body's terms summed, the external loads in vecTrans and vecRot.
+// The hub's blocks: every body's terms summed, the external loads in vecTrans and vecRot. The
+// hub's own terms start the sums (its backSubstitution writes them here, so nothing is copied).
+// A and D are symmetric and C = B^T: only A's and D's upper triangles and B are read (solveHub),
+// so only they need the sums; C keeps the hub's own terms.
 template <typename Scalar>
-struct HubSums {
-  Eigen::Matrix<Scalar, 3, 3> A, B, C, D;
-  Eigen::Matrix<Scalar, 3, 1> vecTrans, vecRot;
-};
+using HubSums = gen::BackSubTerms<Scalar, 0>;
+// Adds a body's terms to the entries of the sums that are read.
+template <typename Scalar, int N>
+void addToHubSums(const gen::BackSubTerms<Scalar, N>& t, HubSums<Scalar>* s);
 // [rDDot_BN_B; omegaDot_BN_B] from the hub's blocks: the Schur complement.
 template <typename Scalar>
 Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s);

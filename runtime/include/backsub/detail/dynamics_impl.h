@@ -13,17 +13,14 @@ WorkspaceTpl<Scalar>::WorkspaceTpl(const ModelTpl<Scalar>& model)
     : acc(VectorX<Scalar>::Zero(model.layout().numAccelerations())), inputs(model) {
   model.forEachStore([&](const auto& s) {
     using Store = std::decay_t<decltype(s)>;
-    std::get<Store::kBlock>(backSub).resize(s.params.size());
+    if constexpr (Store::kBlock > 0) std::get<Store::kBlock>(backSub).resize(s.params.size());
   });
   if constexpr (std::is_same_v<Scalar, double>) lanes = detail::EffectorLanesHandle(model);
 }
 
 template <typename Scalar>
 void checkStateSize(const ModelTpl<Scalar>& model, Eigen::Index size) {
-  if (size != model.layout().size()) {
-    throw std::invalid_argument("state vector has " + std::to_string(size) +
-                                " elements, expected " + std::to_string(model.layout().size()));
-  }
+  if (size != model.layout().size()) detail::throwSizeError("state vector", size, model.layout().size());
 }
 
 namespace detail {
@@ -34,14 +31,16 @@ void setNegativeZero(Matrix* m) {
   m->setConstant(-typename Matrix::Scalar(0));
 }
 
+[[noreturn, gnu::cold, gnu::noinline]] inline void throwWorkspaceError(Eigen::Index size, Eigen::Index expected) {
+  throw std::invalid_argument("workspace was sized for another model (" + std::to_string(size) +
+                              " accelerations, the model has " + std::to_string(expected) + ")");
+}
+
 template <typename Scalar>
 void checkWorkspace(const ModelTpl<Scalar>& model, const WorkspaceTpl<Scalar>& ws, const VectorX<Scalar>& x) {
   checkStateSize(model, x.size());
-  if (ws.acc.size() != model.layout().numAccelerations()) {
-    throw std::invalid_argument("workspace was sized for another model (" +
-                                std::to_string(ws.acc.size()) + " accelerations, the model has " +
-                                std::to_string(model.layout().numAccelerations()) + ")");
-  }
+  const Eigen::Index n = model.layout().numAccelerations();
+  if (ws.acc.size() != n) throwWorkspaceError(ws.acc.size(), n);
 }
 
 template <typename Scalar, typename Store>
@@ -54,27 +53,25 @@ template <typename Scalar>
 void accelerations(const ModelTpl<Scalar>& model, WorkspaceTpl<Scalar>& ws, const VectorX<Scalar>& x,
                    const VectorX<Scalar>& u) {
   using Vec3S = Eigen::Matrix<Scalar, 3, 1>;
-  using Mat3S = Eigen::Matrix<Scalar, 3, 3>;
   detail::checkWorkspace(model, ws, x);
   detail::checkInputSize(model, u.size());
   detail::applyInputs(model, ws.inputs, u);
   const Vec3S omega_BN_B = x.template segment<3>(StateLayout::kRate);
 
   // The hub's blocks: every body's terms summed; the external loads act on the hub at B.
+  const auto& hub = model.template store<gen::Hub>();
   detail::HubSums<Scalar> sum;
-  for (Mat3S* m : {&sum.A, &sum.B, &sum.C, &sum.D}) detail::setNegativeZero(m);
-  sum.vecTrans = u.template segment<3>(InputLayout::kForce);
-  sum.vecRot = u.template segment<3>(InputLayout::kTorque);
+  gen::Hub<Scalar>::backSubstitution(hub.params[0], hub.constants[0], typename gen::Hub<Scalar>::Coords(),
+                                     typename gen::Hub<Scalar>::Coords(), omega_BN_B, &sum);
+  sum.vecTrans += u.template segment<3>(InputLayout::kForce);
+  sum.vecRot += u.template segment<3>(InputLayout::kTorque);
   forEachBodyState(model, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
-    using Type = typename std::decay_t<decltype(s)>::Type;
-    auto& terms = detail::termsOf(ws, s)[i];
-    Type::backSubstitution(ws.inputs.of(s, i), s.constants[i], q, qDot, omega_BN_B, &terms);
-    sum.A += terms.A;
-    sum.B += terms.B;
-    sum.C += terms.C;
-    sum.D += terms.D;
-    sum.vecTrans += terms.vecTrans;
-    sum.vecRot += terms.vecRot;
+    using Store = std::decay_t<decltype(s)>;
+    if constexpr (Store::kBlock > 0) {
+      auto& terms = detail::termsOf(ws, s)[i];
+      Store::Type::backSubstitution(ws.inputs.of(s, i), s.constants[i], q, qDot, omega_BN_B, &terms);
+      detail::addToHubSums(terms, &sum);
+    }
   });
 
   const Eigen::Matrix<Scalar, 6, 1> hubAcc = detail::solveHub(sum);  // BackSubTerms::ab's columns
@@ -83,9 +80,12 @@ void accelerations(const ModelTpl<Scalar>& model, WorkspaceTpl<Scalar>& ws, cons
     constexpr int N = std::decay_t<decltype(s)>::kN;
     if constexpr (N > 0) {
       const auto& terms = detail::termsOf(ws, s);
-      for (std::size_t i = 0; i < s.params.size(); ++i) {
-        const Eigen::Index row = model.layout().accelerationIndex(s.kBlock, i);
-        ws.acc.template segment<N>(row).noalias() = terms[i].ab * hubAcc + terms[i].c;
+      if (terms.empty()) return;
+      // A type's effectors' accelerations are consecutive (state_layout.h).
+      Eigen::Index row = model.layout().accelerationIndex(s.kBlock, 0);
+      for (const auto& t : terms) {
+        ws.acc.template segment<N>(row).noalias() = t.ab * hubAcc + t.c;
+        row += N;
       }
     }
   });
@@ -109,15 +109,19 @@ void stateDerivative(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
   xDot->template segment<3>(L.kAttitude) =
       mrpRate(x.template segment<3>(L.kAttitude), x.template segment<3>(L.kRate));
   xDot->template segment<3>(L.kRate) = acc.template segment<3>(L.kAngularAcceleration);
+  // A type's block is one matrix of its effectors' [q; qDot] columns (state_layout.h), and its
+  // accelerations one of their qDDot columns: two block copies per type.
   model.forEachStore([&](const auto& s) {
     constexpr int N = std::decay_t<decltype(s)>::kN;
     if constexpr (N > 0) {
-      for (std::size_t i = 0; i < s.params.size(); ++i) {
-        const Eigen::Index offset = L.coordinates(s.kBlock, i);
-        const Eigen::Index row = L.accelerationIndex(s.kBlock, i);
-        xDot->template segment<N>(offset) = x.template segment<N>(offset + N);
-        xDot->template segment<N>(offset + N) = acc.template segment<N>(row);
-      }
+      const auto count = static_cast<Eigen::Index>(s.params.size());
+      if (count == 0) return;
+      const Eigen::Index first = L.coordinates(s.kBlock, 0);
+      using Columns = Eigen::Matrix<Scalar, 2 * N, Eigen::Dynamic>;
+      Eigen::Map<Columns> out(xDot->data() + first, 2 * N, count);
+      out.template topRows<N>() = Eigen::Map<const Columns>(x.data() + first, 2 * N, count).template bottomRows<N>();
+      out.template bottomRows<N>() = Eigen::Map<const Eigen::Matrix<Scalar, N, Eigen::Dynamic>>(
+          acc.data() + L.accelerationIndex(s.kBlock, 0), N, count);
     }
   });
 }
@@ -153,21 +157,86 @@ Eigen::Matrix<Scalar, 3, 1> gravity_N(const ModelTpl<Scalar>& model, const Vecto
 }
 
 namespace detail {
+template <typename Scalar, int N>
+void addToHubSums(const gen::BackSubTerms<Scalar, N>& t, HubSums<Scalar>* s) {
+  if constexpr (std::is_floating_point_v<Scalar>) {
+    // Whole matrices: Eigen's packets add them in fewer instructions than the triangles' scalars.
+    s->A += t.A;
+    s->D += t.D;
+  } else {
+    for (int j = 0; j < 3; ++j) {
+      for (int i = 0; i <= j; ++i) {
+        s->A(i, j) += t.A(i, j);
+        s->D(i, j) += t.D(i, j);
+      }
+    }
+  }
+  s->B += t.B;
+  s->vecTrans += t.vecTrans;
+  s->vecRot += t.vecRot;
+}
+
+// The cofactors of a symmetric 3x3 matrix from its upper triangle, upper triangle only: its
+// inverse times its determinant, m.row(0).dot(cofactors.col(0)).
+template <typename Scalar>
+[[gnu::always_inline]] inline Eigen::Matrix<Scalar, 3, 3> symmetricCofactors(const Eigen::Matrix<Scalar, 3, 3>& m) {
+  Eigen::Matrix<Scalar, 3, 3> c;
+  c(0, 0) = m(1, 1) * m(2, 2) - m(1, 2) * m(1, 2);
+  c(0, 1) = m(0, 2) * m(1, 2) - m(0, 1) * m(2, 2);
+  c(0, 2) = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
+  c(1, 1) = m(0, 0) * m(2, 2) - m(0, 2) * m(0, 2);
+  c(1, 2) = m(0, 1) * m(0, 2) - m(0, 0) * m(1, 2);
+  c(2, 2) = m(0, 0) * m(1, 1) - m(0, 1) * m(0, 1);
+  return c;
+}
+
+// Schur complement (paper eqs. 51-52). A is the system mass times identity plus the effectors'
+// couplings and the Schur complement D - B^T A^-1 B is an inertia: both symmetric positive
+// definite and well conditioned, for which the closed-form inverse is exact to rounding and far
+// cheaper than a factorization. Scalar loops over the symmetric entries, not Eigen products: the
+// 3x3 products of doubles are neither inlined nor well vectorized (odd sizes, packets of two).
 template <typename Scalar>
 Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s) {
-  using Vec3S = Eigen::Matrix<Scalar, 3, 1>;
   using Mat3S = Eigen::Matrix<Scalar, 3, 3>;
-  // Schur complement (paper eqs. 51-52). A is the system mass times identity plus the effectors'
-  // couplings and the Schur complement is an inertia: both are well conditioned 3x3 matrices, for
-  // which Eigen's closed-form fixed-size inverse is exact to rounding and far cheaper than a
-  // pivoted factorization.
-  const Mat3S Ainv = s.A.inverse();
-  const Mat3S Ainv_B = Ainv * s.B;
-  const Vec3S Ainv_vecTrans = Ainv * s.vecTrans;
-  const Mat3S schur = s.D - s.C * Ainv_B;
+  const auto sym = [](const Mat3S& m, int i, int j) -> const Scalar& { return i <= j ? m(i, j) : m(j, i); };
+  const Mat3S cofA = symmetricCofactors(s.A);
+  const Scalar detAInv = Scalar(1) / (s.A(0, 0) * cofA(0, 0) + s.A(0, 1) * cofA(0, 1) + s.A(0, 2) * cofA(0, 2));
+  // A^-1 [B vecTrans]: its columns 0-2 A^-1 B, 3 A^-1 vecTrans.
+  Eigen::Matrix<Scalar, 3, 4> AinvBv;
+#pragma GCC unroll 4
+  for (int j = 0; j < 4; ++j) {
+    const auto col = [&](int k) -> const Scalar& { return j < 3 ? s.B(k, j) : s.vecTrans(k); };
+#pragma GCC unroll 3
+    for (int i = 0; i < 3; ++i) {
+      AinvBv(i, j) = (sym(cofA, i, 0) * col(0) + sym(cofA, i, 1) * col(1) + sym(cofA, i, 2) * col(2)) * detAInv;
+    }
+  }
+  // B^T A^-1 [B vecTrans], the Schur complement's upper triangle and right-hand side.
+  Mat3S schur;
+  Eigen::Matrix<Scalar, 3, 1> rhs;
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) {
+#pragma GCC unroll 4
+    for (int j = i; j < 4; ++j) {
+      const Scalar BtAinv = s.B(0, i) * AinvBv(0, j) + s.B(1, i) * AinvBv(1, j) + s.B(2, i) * AinvBv(2, j);
+      if (j < 3) {
+        schur(i, j) = s.D(i, j) - BtAinv;
+      } else {
+        rhs(i) = s.vecRot(i) - BtAinv;
+      }
+    }
+  }
+  const Mat3S cofS = symmetricCofactors(schur);
+  const Scalar detSInv = Scalar(1) / (schur(0, 0) * cofS(0, 0) + schur(0, 1) * cofS(0, 1) + schur(0, 2) * cofS(0, 2));
   Eigen::Matrix<Scalar, 6, 1> hubAcc;
-  hubAcc.template tail<3>() = schur.inverse() * (s.vecRot - s.C * Ainv_vecTrans);
-  hubAcc.template head<3>() = Ainv_vecTrans - Ainv_B * hubAcc.template tail<3>();
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) {
+    hubAcc(3 + i) = (sym(cofS, i, 0) * rhs(0) + sym(cofS, i, 1) * rhs(1) + sym(cofS, i, 2) * rhs(2)) * detSInv;
+  }
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) {
+    hubAcc(i) = AinvBv(i, 3) - (AinvBv(i, 0) * hubAcc(3) + AinvBv(i, 1) * hubAcc(4) + AinvBv(i, 2) * hubAcc(5));
+  }
   return hubAcc;
 }
 
@@ -175,8 +244,12 @@ template <typename Scalar>
 void toInertialHubAcceleration(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
                                VectorX<Scalar>* acc) {
   const Eigen::Matrix<Scalar, 3, 3> dcm_BN = dcmFromMrp(x.template segment<3>(StateLayout::kAttitude));
-  Eigen::Matrix<Scalar, 3, 1> rDDot_BN_N =
-      dcm_BN.transpose() * acc->template segment<3>(StateLayout::kLinearAcceleration);
+  const Eigen::Matrix<Scalar, 3, 1> rDDot_BN_B = acc->template segment<3>(StateLayout::kLinearAcceleration);
+  Eigen::Matrix<Scalar, 3, 1> rDDot_BN_N;
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) {  // dcm_BN^T rDDot_BN_B, written out (solveHub says why)
+    rDDot_BN_N(i) = dcm_BN(0, i) * rDDot_BN_B(0) + dcm_BN(1, i) * rDDot_BN_B(1) + dcm_BN(2, i) * rDDot_BN_B(2);
+  }
   // Every body sees the same g, so M x = f + M[:, 0:3] g_B: only rDDot shifts, and the
   // coordinates' accelerations (computed from the gravity-free rDDot) stay as they are.
   if (Lanes<Scalar>::any(model.gravityMu() != Scalar(0))) rDDot_BN_N += gravity_N(model, x, dcm_BN);

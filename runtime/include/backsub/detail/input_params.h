@@ -50,18 +50,24 @@ struct InputParams {
   }
 };
 
+// Throws std::invalid_argument "<what> has <size> elements, expected <expected>". Out of line and
+// cold, so that the checks of every derivative call are inlined as a comparison.
+[[noreturn, gnu::cold, gnu::noinline]] inline void throwSizeError(const char* what, Eigen::Index size,
+                                                                  Eigen::Index expected) {
+  throw std::invalid_argument(std::string(what) + " has " + std::to_string(size) + " elements, expected " +
+                              std::to_string(expected));
+}
+
 template <typename Scalar>
 void checkInputSize(const ModelTpl<Scalar>& model, Eigen::Index size) {
-  if (size != model.inputs().size()) {
-    throw std::invalid_argument("input vector has " + std::to_string(size) + " elements, expected " +
-                                std::to_string(model.inputs().size()));
-  }
+  if (size != model.inputs().size()) throwSizeError("input vector", size, model.inputs().size());
 }
 
 // Writes u's actuator entries into in's copies. Allocation-free.
 template <typename Scalar>
 void applyInputs(const ModelTpl<Scalar>& model, InputParams<Scalar>& in, const VectorX<Scalar>& u) {
   const InputLayout& L = model.inputs();
+  if (L.size() == InputLayout::kNumLoads) return;  // no actuators: nothing to write
   forEachEffectorType([&](auto tag) {
     using Tag = decltype(tag);
     constexpr int b = blockOf<Tag::template Type>();
