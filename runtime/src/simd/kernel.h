@@ -79,8 +79,8 @@ struct LaneInput {
   const LaneBlock* blocks = nullptr;  // by StateLayout block (the hub's, index 0, is not read)
 };
 // The hub-block entries the kernels sum, in the order of their sums: A and D are symmetric and
-// C = B^T (common.h), so only A's and D's upper triangles, B, vecTrans and vecRot; the generic
-// code mirrors the rest once. `t` is a BackSubTerms or a HubSums; f(entry, index).
+// C = B^T (common.h), so only A's and D's upper triangles, B, vecTrans and vecRot, which are all
+// the Schur complement reads (solveHub). `t` is a BackSubTerms or a HubSums; f(entry, index).
 inline constexpr int kHubSumEntries = 27;
 // (Unrolled: on the lanes this runs once per register of effectors.)
 template <class Terms, class F>
