@@ -190,7 +190,7 @@ py::dict batchRollout(const std::vector<std::shared_ptr<System>>& systems, unsig
   // Read back: every parameter row and load row and the initial state, per instance.
   const std::vector<std::string> names = parameterPaths(batch.instance(0));
   std::vector<const std::vector<double>*> rows;
-  for (int b = 0; b < StateLayout::kNumBlocks; ++b) {
+  for (int b = 0; b < detail::kNumBlocks; ++b) {
     for (const auto& r : batch.params(b)) rows.push_back(&r);
   }
   for (const auto& r : batch.loads()) rows.push_back(&r);

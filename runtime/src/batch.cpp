@@ -4,6 +4,7 @@
 #include <backsub/batch.h>
 
 #include <backsub/detail/rk4.h>
+#include <backsub/dynamics.h>
 #include <backsub/errors.h>
 #include <backsub/integrators.h>
 #include <backsub/limits.h>

@@ -1,5 +1,9 @@
 #include <backsub/evaluator.h>
 
+#include <backsub/dynamics.h>
+#include <backsub/full_matrix.h>
+#include <backsub/model.h>
+
 namespace backsub {
 namespace {
 
@@ -26,10 +30,17 @@ Evaluator::Evaluator(const Model& model, Method method, SimdTarget simd)
     : model_(&model),
       method_(method),
       simd_(method == Method::kBackSubstitution ? selectSimdTarget(simd, "Evaluator simd") : SimdTarget::kScalar),
-      u_(model.inputDefaults()),
-      ws_(model) {
-  if (method != Method::kBackSubstitution) full_ = std::make_unique<FullMatrixWorkspace>(model);
+      u_(model.inputDefaults()) {
+  if (method == Method::kBackSubstitution) {
+    ws_ = std::make_unique<Workspace>(model);
+  } else {
+    full_ = std::make_unique<FullMatrixWorkspace>(model);
+  }
 }
+
+Evaluator::Evaluator(Evaluator&&) noexcept = default;
+Evaluator& Evaluator::operator=(Evaluator&&) noexcept = default;
+Evaluator::~Evaluator() = default;
 
 void Evaluator::derivatives(const Eigen::VectorXd& x, Eigen::VectorXd* xDot) { derivatives(x, u_, xDot); }
 
@@ -37,7 +48,7 @@ void Evaluator::derivatives(const Eigen::VectorXd& x, const Eigen::VectorXd& u, 
   if (full_) {
     fullMatrixDerivatives(*model_, *full_, denseSolver(method_), x, u, xDot);
   } else {
-    backsub::derivatives(*model_, ws_, x, u, xDot, simd_);
+    backsub::derivatives(*model_, *ws_, x, u, xDot, simd_);
   }
 }
 
@@ -46,8 +57,8 @@ const Eigen::VectorXd& Evaluator::accelerations(const Eigen::VectorXd& x) {
     fullMatrixAccelerations(*model_, *full_, denseSolver(method_), x, u_);
     return full_->acc;
   }
-  backsub::accelerations(*model_, ws_, x, u_, simd_);
-  return ws_.acc;
+  backsub::accelerations(*model_, *ws_, x, u_, simd_);
+  return ws_->acc;
 }
 
 void Evaluator::setInputs(const Eigen::VectorXd& u) {

@@ -24,7 +24,7 @@ std::vector<ActuatorScalar> actuatorScalarsOf() {
   return out;
 }
 
-using ActuatorTable = std::array<std::vector<ActuatorScalar>, StateLayout::kNumBlocks>;
+using ActuatorTable = std::array<std::vector<ActuatorScalar>, kNumBlocks>;
 // Out of line, so that actuatorScalars (called by every derivative call with actuators) is a
 // guard check and an index, without the register saves of an inlined initialisation.
 [[gnu::noinline]] ActuatorTable makeActuatorTable() {
@@ -47,7 +47,10 @@ const std::vector<ActuatorScalar>& actuatorScalars(int block) {
 void InputLayout::renumber(const StateLayout& layout) {
   state_ = layout;
   size_ = kNumLoads;
-  for (int b = 0; b < StateLayout::kNumBlocks; ++b) {
+  const int numBlocks = static_cast<int>(layout.blocks().size());
+  perEffector_.assign(layout.blocks().size(), 0);
+  offset_.assign(layout.blocks().size(), 0);
+  for (int b = 0; b < numBlocks; ++b) {
     const auto ub = static_cast<std::size_t>(b);
     perEffector_[ub] = b == 0 ? 0 : static_cast<Eigen::Index>(detail::actuatorScalars(b).size());
     offset_[ub] = size_;
@@ -64,7 +67,7 @@ void InputLayout::visit(F&& f) const {
       f(offset + static_cast<Eigen::Index>(i), entries[i], std::string(spec.units));
     }
   });
-  for (int b = 1; b < StateLayout::kNumBlocks; ++b) {
+  for (int b = 1; b < static_cast<int>(state_.blocks().size()); ++b) {
     const StateLayout::Block& block = state_.blocks()[static_cast<std::size_t>(b)];
     for (std::size_t i = 0; i < block.count; ++i) {
       const std::string effector = elementPath(block.listName, i);

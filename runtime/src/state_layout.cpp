@@ -1,5 +1,6 @@
 #include <backsub/state_layout.h>
 
+#include <backsub/effector_types.h>
 #include <backsub/paths.h>
 
 #include <stdexcept>
@@ -20,7 +21,7 @@ template <typename List>
 struct AllBlocks;
 template <template <typename> class... Ts>
 struct AllBlocks<gen::EffectorTypeList<Ts...>> {
-  static std::array<StateLayout::Block, StateLayout::kNumBlocks> make() {
+  static std::vector<StateLayout::Block> make() {
     return {blockFor<gen::Hub>(), blockFor<Ts>()...};
   }
 };

@@ -81,3 +81,12 @@ foreach(target scalar ${_simd_kernel_targets})
     ENVIRONMENT BACKSUB_SIMD=${target} TIMEOUT 300
     SKIP_REGULAR_EXPRESSION "this CPU does not support")
 endforeach()
+
+# The headers most files include name no generated type: adding a type rebuilds only the files
+# that include one of these (effector_types.h is where the type list enters the runtime).
+get_target_property(_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+add_test(NAME runtime.type_free_headers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_type_free_headers.sh ${CMAKE_CXX_COMPILER}
+                 ${PROJECT_SOURCE_DIR}/runtime/include ${PROJECT_SOURCE_DIR}/generated/include ${_eigen_include}
+                 -- backsub/backsub.h backsub/batch.h backsub/dynamics.h backsub/effector_types.h
+                    backsub/full_matrix.h backsub/model.h backsub/scenario.h)

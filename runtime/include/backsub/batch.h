@@ -52,7 +52,7 @@ class BatchModel {
  private:
   std::vector<Model> instances_;  // for the diagnostics, computed per instance in double
   std::vector<ControlSettings> controls_;
-  std::array<Rows, StateLayout::kNumBlocks> params_;
+  std::array<Rows, detail::kNumBlocks> params_;
   Rows states_;
   Rows loads_;
 };

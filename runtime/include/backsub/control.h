@@ -12,7 +12,7 @@
 #include <vector>
 
 #include <backsub/fields.h>
-#include <backsub/model.h>
+#include <backsub/model_fwd.h>
 
 namespace backsub {
 

@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <array>
 
-#include <backsub/model.h>
+#include <backsub/model_fwd.h>
 
 namespace backsub {
 

@@ -5,12 +5,15 @@
 #include <Eigen/Core>
 #include <memory>
 
-#include <backsub/dynamics.h>
-#include <backsub/full_matrix.h>
-#include <backsub/model.h>
+#include <backsub/model_fwd.h>
 #include <backsub/simd.h>
 
 namespace backsub {
+
+template <typename Scalar>
+struct WorkspaceTpl;  // dynamics.h
+using Workspace = WorkspaceTpl<double>;
+struct FullMatrixWorkspace;  // full_matrix.h
 
 enum class Method { kBackSubstitution, kHouseholderQR, kColPivHouseholderQR, kPartialPivLU, kLDLT };
 
@@ -21,6 +24,9 @@ class Evaluator {
   // run it); the dense methods ignore `simd`.
   explicit Evaluator(const Model& model, Method method = Method::kBackSubstitution);
   Evaluator(const Model& model, Method method, SimdTarget simd);
+  Evaluator(Evaluator&&) noexcept;
+  Evaluator& operator=(Evaluator&&) noexcept;
+  ~Evaluator();
 
   // xDot = f(x, u) with u the evaluator's inputs (setInputs; initially the model's own).
   // Allocation-free for back-substitution; Eigen's dense solve() allocates a temporary.
@@ -44,7 +50,8 @@ class Evaluator {
   Method method_;
   SimdTarget simd_;
   Eigen::VectorXd u_;
-  Workspace ws_;
+  // Behind pointers, so that this header names no generated type (model_fwd.h).
+  std::unique_ptr<Workspace> ws_;              // only for back-substitution
   std::unique_ptr<FullMatrixWorkspace> full_;  // only for the dense methods
 };
 

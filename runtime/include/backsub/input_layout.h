@@ -104,8 +104,8 @@ class InputLayout {
 
   StateLayout state_;
   Eigen::Index size_ = kNumLoads;
-  std::array<Eigen::Index, StateLayout::kNumBlocks> perEffector_{};
-  std::array<Eigen::Index, StateLayout::kNumBlocks> offset_{};
+  std::vector<Eigen::Index> perEffector_;  // per block of state_
+  std::vector<Eigen::Index> offset_;
 };
 
 }  // namespace backsub

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include <backsub/model.h>
+#include <backsub/model_fwd.h>
 
 namespace backsub {
 

@@ -12,30 +12,17 @@
 #include <utility>
 #include <vector>
 
-#include <backsub/generated/registry.h>
+#include <backsub/effector_types.h>
 #include <backsub/input_layout.h>
+#include <backsub/model_fwd.h>
 #include <backsub/param_rules.h>
 #include <backsub/state_layout.h>
 
 namespace backsub {
 
-template <typename Scalar>
-using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-using Vec3 = Eigen::Vector3d;
-using Mat3 = Eigen::Matrix3d;
 using HubParams = gen::Hub<double>::Params;
 
 namespace detail {
-template <typename List>
-struct EffectorTypeLoop;
-template <template <typename> class... Ts>
-struct EffectorTypeLoop<gen::EffectorTypeList<Ts...>> {
-  template <class F>
-  static void apply(F& f) {
-    (f(EffectorTag<Ts>{}), ...);
-  }
-};
-
 // The parameters and constants of every body of one generated type (the hub's store has one).
 template <typename Scalar, template <typename> class T>
 struct TypeStore {
@@ -79,12 +66,6 @@ typename T<To>::Params castParams(const typename T<double>::Params& from) {
   return to;
 }
 }  // namespace detail
-
-// Calls f(EffectorTag<T>{}) for every generated effector type T, in gen::EffectorTypes order.
-template <class F>
-void forEachEffectorType(F&& f) {
-  detail::EffectorTypeLoop<gen::EffectorTypes>::apply(f);
-}
 
 // Built in double with validated parameters; ModelTpl<double>::cast<S>() gives the same model in
 // another scalar type (float, an automatic-differentiation scalar) for the derivative path.

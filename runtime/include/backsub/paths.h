@@ -15,13 +15,10 @@
 #include <vector>
 
 #include <backsub/input_layout.h>
+#include <backsub/model_fwd.h>
 #include <backsub/state_layout.h>
 
 namespace backsub {
-
-template <typename Scalar>
-class ModelTpl;  // model.h
-using Model = ModelTpl<double>;
 
 // One step of a path: a member name, an array index, or "[*]" (every element).
 struct PathStep {

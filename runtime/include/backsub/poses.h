@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include <backsub/model.h>
+#include <backsub/model_fwd.h>
 
 namespace backsub {
 

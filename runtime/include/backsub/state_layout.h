@@ -17,7 +17,6 @@
 
 #include <backsub/eigen_abi.h>
 #include <backsub/fields.h>
-#include <backsub/generated/registry.h>
 
 namespace backsub {
 
@@ -32,29 +31,10 @@ struct EffectorTag {
 };
 
 namespace detail {
-template <template <typename> class T, typename List>
-struct TypeIndexIn;
-template <template <typename> class T, template <typename> class... Ts>
-struct TypeIndexIn<T, gen::EffectorTypeList<Ts...>> {
-  static constexpr int find() {
-    constexpr bool same[] = {std::is_same_v<T<double>, Ts<double>>...};
-    for (int i = 0; i < static_cast<int>(sizeof...(Ts)); ++i) {
-      if (same[i]) return i;
-    }
-    return -1;
-  }
-};
-// Block of type T: 0 for the hub, 1 + its position in gen::EffectorTypes for an effector.
+// Block of type T in StateLayout::blocks(): 0 for the hub, then one per generated type. Defined in
+// effector_types.h, which every file that names a generated type includes.
 template <template <typename> class T>
-constexpr int blockOf() {
-  if constexpr (std::is_same_v<T<double>, gen::Hub<double>>) {
-    return 0;
-  } else {
-    constexpr int i = TypeIndexIn<T, gen::EffectorTypes>::find();
-    static_assert(i >= 0, "not a generated effector type");
-    return 1 + i;
-  }
-}
+constexpr int blockOf();
 }  // namespace detail
 
 // The hub's part of the state.
@@ -86,7 +66,6 @@ class StateLayout {
   static constexpr Eigen::Index kLinearAcceleration = 0;   // rDDot_BN (N; B inside M x = f)
   static constexpr Eigen::Index kAngularAcceleration = 3;  // omegaDot_BN_B
   static constexpr Eigen::Index kHubAccelerations = 6;
-  static constexpr int kNumBlocks = 1 + gen::EffectorTypes::size;  // the hub's (empty) block first
 
   // The effectors of one type: `count` effectors of `numCoords` coordinates each.
   struct Block {
@@ -103,7 +82,8 @@ class StateLayout {
   Eigen::Index size() const { return kHubSize + 2 * numCoordinates_; }
   Eigen::Index numCoordinates() const { return numCoordinates_; }
   Eigen::Index numAccelerations() const { return kHubAccelerations + numCoordinates_; }
-  const std::array<Block, kNumBlocks>& blocks() const { return blocks_; }
+  // The hub's (empty) block first, then one per generated type (detail::kNumBlocks in all).
+  const std::vector<Block>& blocks() const { return blocks_; }
 
   template <template <typename> class T>
   const Block& block() const {
@@ -173,7 +153,7 @@ class StateLayout {
  private:
   void renumber();  // O(number of types)
 
-  std::array<Block, kNumBlocks> blocks_;
+  std::vector<Block> blocks_;
   Eigen::Index numCoordinates_ = 0;
 };
 

@@ -87,12 +87,12 @@ inline std::size_t laneTermsSize(std::size_t count, int numCoords) {
 // and Constants of the type over 4-lane batches. The actuator entries are overwritten from u
 // before each call (dynamics_lanes.cpp), which is why every workspace has its own copy.
 struct EffectorLanes {
-  std::array<std::vector<double, LaneAllocator<double>>, StateLayout::kNumBlocks> groups;
+  std::array<std::vector<double, LaneAllocator<double>>, kNumBlocks> groups;
   // Every type's terms scratch, block b's from termsOffset[b], at kLaneAlignment: the kernels
   // place batches there.
   std::vector<double, LaneAllocator<double>> terms;
-  std::array<std::size_t, StateLayout::kNumBlocks> termsOffset{};
-  std::array<LaneBlock, StateLayout::kNumBlocks> blocks;  // what the kernels read: into the above
+  std::array<std::size_t, kNumBlocks> termsOffset{};
+  std::array<LaneBlock, kNumBlocks> blocks;  // what the kernels read: into the above
 
   explicit EffectorLanes(const Model& model) {
     std::size_t termsSize = 0;
