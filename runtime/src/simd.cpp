@@ -2,6 +2,7 @@
 
 #include <backsub/errors.h>
 
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <stdexcept>
@@ -57,10 +58,43 @@ std::optional<TargetRow> rowOf(SimdTarget target) {
   return std::nullopt;
 }
 
-TargetRow row(SimdTarget target) {
-  if (const std::optional<TargetRow> r = rowOf(target)) return *r;
+[[noreturn, gnu::cold, gnu::noinline]] void throwNoRow(SimdTarget target) {
   throw std::logic_error("SimdTarget " + std::to_string(static_cast<int>(target)) +
                          " has no row in simd.cpp's table");
+}
+
+TargetRow row(SimdTarget target) {
+  if (const std::optional<TargetRow> r = rowOf(target)) return *r;
+  throwNoRow(target);
+}
+
+// The table's answers for every target, asked once (the CPU checks, AVX2's joined kernel table):
+// the derivative path asks cpuSupports and kernelsFor on every call. A fixed array, built at
+// first use, so that no call allocates.
+constexpr std::size_t kMaxTargets = 8;
+struct ResolvedRows {
+  std::array<bool, kMaxTargets> supported{};
+  std::array<const detail::SimdKernels*, kMaxTargets> kernels{};
+  std::size_t count = 0;
+};
+const ResolvedRows& resolvedRows() {
+  static const ResolvedRows rows = [] {
+    ResolvedRows r;
+    for (std::optional<TargetRow> t; (t = rowOf(static_cast<SimdTarget>(r.count)));) {
+      if (r.count == kMaxTargets) throw std::logic_error("simd.cpp: more targets than kMaxTargets");
+      r.supported[r.count] = t->supported();
+      r.kernels[r.count] = t->kernels;
+      ++r.count;
+    }
+    return r;
+  }();
+  return rows;
+}
+// The index of `target` in resolvedRows(); throws std::logic_error when it has no row.
+std::size_t resolvedIndex(SimdTarget target) {
+  const auto i = static_cast<std::size_t>(target);
+  if (i >= resolvedRows().count) throwNoRow(target);
+  return i;
 }
 
 // "sse2 or avx2": the names a message offers.
@@ -102,18 +136,24 @@ bool parseSimdTargetName(std::string_view name, SimdTarget* target) {
 }
 
 int simdLanes(SimdTarget target) {
-  const TargetRow r = row(target);
-  return r.kernels ? r.kernels->lanes : 1;
+  const detail::SimdKernels* k = resolvedRows().kernels[resolvedIndex(target)];
+  return k ? k->lanes : 1;
 }
 
-bool cpuSupports(SimdTarget target) { return row(target).supported(); }
+bool cpuSupports(SimdTarget target) { return resolvedRows().supported[resolvedIndex(target)]; }
 
-bool hasSimdKernels(SimdTarget target) { return row(target).kernels != nullptr; }
+bool hasSimdKernels(SimdTarget target) { return resolvedRows().kernels[resolvedIndex(target)] != nullptr; }
+
+namespace {
+[[noreturn, gnu::cold, gnu::noinline]] void throwNoKernels(SimdTarget target) {
+  throw InputError(std::string("SIMD target ") + row(target).name + ": it has no SIMD kernels");
+}
+}  // namespace
 
 const detail::SimdKernels& detail::kernelsFor(SimdTarget target) {
-  const TargetRow r = row(target);
-  if (!r.kernels) throw InputError(std::string("SIMD target ") + r.name + ": it has no SIMD kernels");
-  return *r.kernels;
+  const detail::SimdKernels* k = resolvedRows().kernels[resolvedIndex(target)];
+  if (!k) throwNoKernels(target);
+  return *k;
 }
 
 SimdTarget widestSimdTarget() {

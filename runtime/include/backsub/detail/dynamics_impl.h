@@ -65,18 +65,22 @@ void accelerations(const ModelTpl<Scalar>& model, WorkspaceTpl<Scalar>& ws, cons
                                      typename gen::Hub<Scalar>::Coords(), omega_BN_B, &sum);
   sum.vecTrans += u.template segment<3>(InputLayout::kForce);
   sum.vecRot += u.template segment<3>(InputLayout::kTorque);
-  forEachBodyState(model, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
-    using Store = std::decay_t<decltype(s)>;
-    if constexpr (Store::kBlock > 0) {
-      auto& terms = detail::termsOf(ws, s)[i];
-      Store::Type::backSubstitution(ws.inputs.of(s, i), s.constants[i], q, qDot, omega_BN_B, &terms);
-      detail::addToHubSums(terms, &sum);
-    }
-  });
+  // The hub alone has no effectors' terms to sum or to back-substitute: no type's list to visit.
+  const bool effectors = model.layout().numCoordinates() > 0;
+  if (effectors) {
+    forEachBodyState(model, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
+      using Store = std::decay_t<decltype(s)>;
+      if constexpr (Store::kBlock > 0) {
+        auto& terms = detail::termsOf(ws, s)[i];
+        Store::Type::backSubstitution(ws.inputs.of(s, i), s.constants[i], q, qDot, omega_BN_B, &terms);
+        detail::addToHubSums(terms, &sum);
+      }
+    });
+  }
 
   const Eigen::Matrix<Scalar, 6, 1> hubAcc = detail::solveHub(sum);  // BackSubTerms::ab's columns
   ws.acc.template head<6>() = hubAcc;
-  model.forEachStore([&](const auto& s) {
+  if (effectors) model.forEachStore([&](const auto& s) {
     constexpr int N = std::decay_t<decltype(s)>::kN;
     if constexpr (N > 0) {
       const auto& terms = detail::termsOf(ws, s);
@@ -109,19 +113,31 @@ void stateDerivative(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
   xDot->template segment<3>(L.kAttitude) =
       mrpRate(x.template segment<3>(L.kAttitude), x.template segment<3>(L.kRate));
   xDot->template segment<3>(L.kRate) = acc.template segment<3>(L.kAngularAcceleration);
+  if (L.numCoordinates() == 0) return;
   // A type's block is one matrix of its effectors' [q; qDot] columns (state_layout.h), and its
-  // accelerations one of their qDDot columns: two block copies per type.
+  // accelerations one of their qDDot columns: per effector, qDot then qDDot into its column.
   model.forEachStore([&](const auto& s) {
     constexpr int N = std::decay_t<decltype(s)>::kN;
     if constexpr (N > 0) {
-      const auto count = static_cast<Eigen::Index>(s.params.size());
+      const std::size_t count = s.params.size();
       if (count == 0) return;
       const Eigen::Index first = L.coordinates(s.kBlock, 0);
-      using Columns = Eigen::Matrix<Scalar, 2 * N, Eigen::Dynamic>;
-      Eigen::Map<Columns> out(xDot->data() + first, 2 * N, count);
-      out.template topRows<N>() = Eigen::Map<const Columns>(x.data() + first, 2 * N, count).template bottomRows<N>();
-      out.template bottomRows<N>() = Eigen::Map<const Eigen::Matrix<Scalar, N, Eigen::Dynamic>>(
-          acc.data() + L.accelerationIndex(s.kBlock, 0), N, count);
+      Scalar* out = xDot->data() + first;
+      const Scalar* rate = x.data() + first + N;
+      const Scalar* qDDot = acc.data() + L.accelerationIndex(s.kBlock, 0);
+#pragma GCC unroll 2
+      for (std::size_t j = 0; j < count; ++j) {
+        // Both read before either is written: x and acc may not alias xDot, and the pair of
+        // one-coordinate effectors' entries is then one store.
+        std::array<Scalar, 2 * N> column;
+#pragma GCC unroll 8
+        for (int k = 0; k < N; ++k) {
+          column[static_cast<std::size_t>(k)] = rate[2 * N * j + static_cast<std::size_t>(k)];
+          column[static_cast<std::size_t>(N + k)] = qDDot[N * j + static_cast<std::size_t>(k)];
+        }
+#pragma GCC unroll 16
+        for (int k = 0; k < 2 * N; ++k) out[2 * N * j + static_cast<std::size_t>(k)] = column[static_cast<std::size_t>(k)];
+      }
     }
   });
 }
