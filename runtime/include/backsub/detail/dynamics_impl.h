@@ -1,6 +1,7 @@
 #pragma once
 // Definitions of the templates declared in dynamics.h; include dynamics.h, not this file.
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -217,30 +218,31 @@ Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s) {
   const auto sym = [](const Mat3S& m, int i, int j) -> const Scalar& { return i <= j ? m(i, j) : m(j, i); };
   const Mat3S cofA = symmetricCofactors(s.A);
   const Scalar detAInv = Scalar(1) / (s.A(0, 0) * cofA(0, 0) + s.A(0, 1) * cofA(0, 1) + s.A(0, 2) * cofA(0, 2));
-  // A^-1 [B vecTrans]: its columns 0-2 A^-1 B, 3 A^-1 vecTrans.
-  Eigen::Matrix<Scalar, 3, 4> AinvBv;
-#pragma GCC unroll 4
-  for (int j = 0; j < 4; ++j) {
-    const auto col = [&](int k) -> const Scalar& { return j < 3 ? s.B(k, j) : s.vecTrans(k); };
+  // A^-1 [B vecTrans] by rows of four (its columns 0-2 A^-1 B, 3 A^-1 vecTrans): in double,
+  // two packets a row. Each entry's operations are the scalar loop's, in its order:
+  // (c_i0 b_0j + c_i1 b_1j + c_i2 b_2j) / det A.
+  using Row4 = Eigen::Matrix<Scalar, 1, 4>;
+  std::array<Row4, 3> Bv;
 #pragma GCC unroll 3
-    for (int i = 0; i < 3; ++i) {
-      AinvBv(i, j) = (sym(cofA, i, 0) * col(0) + sym(cofA, i, 1) * col(1) + sym(cofA, i, 2) * col(2)) * detAInv;
-    }
+  for (int k = 0; k < 3; ++k) {
+    Bv[static_cast<std::size_t>(k)] = Row4(s.B(k, 0), s.B(k, 1), s.B(k, 2), s.vecTrans(k));
   }
-  // B^T A^-1 [B vecTrans], the Schur complement's upper triangle and right-hand side.
+  std::array<Row4, 3> AinvBv;
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) {
+    AinvBv[static_cast<std::size_t>(i)] =
+        (sym(cofA, i, 0) * Bv[0] + sym(cofA, i, 1) * Bv[1] + sym(cofA, i, 2) * Bv[2]) * detAInv;
+  }
+  // B^T A^-1 [B vecTrans] by rows, of which the Schur complement's upper triangle and the
+  // right-hand side are read.
   Mat3S schur;
   Eigen::Matrix<Scalar, 3, 1> rhs;
 #pragma GCC unroll 3
   for (int i = 0; i < 3; ++i) {
-#pragma GCC unroll 4
-    for (int j = i; j < 4; ++j) {
-      const Scalar BtAinv = s.B(0, i) * AinvBv(0, j) + s.B(1, i) * AinvBv(1, j) + s.B(2, i) * AinvBv(2, j);
-      if (j < 3) {
-        schur(i, j) = s.D(i, j) - BtAinv;
-      } else {
-        rhs(i) = s.vecRot(i) - BtAinv;
-      }
-    }
+    const Row4 BtAinv = s.B(0, i) * AinvBv[0] + s.B(1, i) * AinvBv[1] + s.B(2, i) * AinvBv[2];
+#pragma GCC unroll 3
+    for (int j = i; j < 3; ++j) schur(i, j) = s.D(i, j) - BtAinv(j);
+    rhs(i) = s.vecRot(i) - BtAinv(3);
   }
   const Mat3S cofS = symmetricCofactors(schur);
   const Scalar detSInv = Scalar(1) / (schur(0, 0) * cofS(0, 0) + schur(0, 1) * cofS(0, 1) + schur(0, 2) * cofS(0, 2));
@@ -251,7 +253,8 @@ Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s) {
   }
 #pragma GCC unroll 3
   for (int i = 0; i < 3; ++i) {
-    hubAcc(i) = AinvBv(i, 3) - (AinvBv(i, 0) * hubAcc(3) + AinvBv(i, 1) * hubAcc(4) + AinvBv(i, 2) * hubAcc(5));
+    const Row4& a = AinvBv[static_cast<std::size_t>(i)];
+    hubAcc(i) = a(3) - (a(0) * hubAcc(3) + a(1) * hubAcc(4) + a(2) * hubAcc(5));
   }
   return hubAcc;
 }
