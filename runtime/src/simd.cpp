@@ -71,30 +71,31 @@ TargetRow row(SimdTarget target) {
 // The table's answers for every target, asked once (the CPU checks, AVX2's joined kernel table):
 // the derivative path asks cpuSupports and kernelsFor on every call. A fixed array, built at
 // first use, so that no call allocates.
+struct ResolvedRow {
+  bool supported = false;
+  const detail::SimdKernels* kernels = nullptr;
+};
 constexpr std::size_t kMaxTargets = 8;
 struct ResolvedRows {
-  std::array<bool, kMaxTargets> supported{};
-  std::array<const detail::SimdKernels*, kMaxTargets> kernels{};
+  std::array<ResolvedRow, kMaxTargets> rows{};
   std::size_t count = 0;
 };
-const ResolvedRows& resolvedRows() {
-  static const ResolvedRows rows = [] {
-    ResolvedRows r;
-    for (std::optional<TargetRow> t; (t = rowOf(static_cast<SimdTarget>(r.count)));) {
-      if (r.count == kMaxTargets) throw std::logic_error("simd.cpp: more targets than kMaxTargets");
-      r.supported[r.count] = t->supported();
-      r.kernels[r.count] = t->kernels;
-      ++r.count;
-    }
-    return r;
-  }();
-  return rows;
+// Out of line, so that the callers' fast path (the guard, an index, a load) saves no registers.
+[[gnu::noinline]] ResolvedRows resolveRows() {
+  ResolvedRows r;
+  for (std::optional<TargetRow> t; (t = rowOf(static_cast<SimdTarget>(r.count)));) {
+    if (r.count == kMaxTargets) throw std::logic_error("simd.cpp: more targets than kMaxTargets");
+    r.rows[r.count] = ResolvedRow{t->supported(), t->kernels};
+    ++r.count;
+  }
+  return r;
 }
-// The index of `target` in resolvedRows(); throws std::logic_error when it has no row.
-std::size_t resolvedIndex(SimdTarget target) {
+// The answers for `target`; throws std::logic_error when it has no row.
+[[gnu::always_inline]] inline const ResolvedRow& resolved(SimdTarget target) {
+  static const ResolvedRows table = resolveRows();
   const auto i = static_cast<std::size_t>(target);
-  if (i >= resolvedRows().count) throwNoRow(target);
-  return i;
+  if (i >= table.count) throwNoRow(target);
+  return table.rows[i];
 }
 
 // "sse2 or avx2": the names a message offers.
@@ -136,13 +137,13 @@ bool parseSimdTargetName(std::string_view name, SimdTarget* target) {
 }
 
 int simdLanes(SimdTarget target) {
-  const detail::SimdKernels* k = resolvedRows().kernels[resolvedIndex(target)];
+  const detail::SimdKernels* k = resolved(target).kernels;
   return k ? k->lanes : 1;
 }
 
-bool cpuSupports(SimdTarget target) { return resolvedRows().supported[resolvedIndex(target)]; }
+bool cpuSupports(SimdTarget target) { return resolved(target).supported; }
 
-bool hasSimdKernels(SimdTarget target) { return resolvedRows().kernels[resolvedIndex(target)] != nullptr; }
+bool hasSimdKernels(SimdTarget target) { return resolved(target).kernels != nullptr; }
 
 namespace {
 [[noreturn, gnu::cold, gnu::noinline]] void throwNoKernels(SimdTarget target) {
@@ -151,7 +152,7 @@ namespace {
 }  // namespace
 
 const detail::SimdKernels& detail::kernelsFor(SimdTarget target) {
-  const detail::SimdKernels* k = resolvedRows().kernels[resolvedIndex(target)];
+  const detail::SimdKernels* k = resolved(target).kernels;
   if (!k) throwNoKernels(target);
   return *k;
 }

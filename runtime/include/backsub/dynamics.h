@@ -149,7 +149,7 @@ template <typename Scalar, int N>
 void addToHubSums(const gen::BackSubTerms<Scalar, N>& t, HubSums<Scalar>* s);
 // [rDDot_BN_B; omegaDot_BN_B] from the hub's blocks: the Schur complement.
 template <typename Scalar>
-Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s);
+inline Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s);
 
 // acc's first three entries: the gravity-free rDDot_BN_B in, rDDot_BN_N with gravity out.
 template <typename Scalar>

@@ -212,8 +212,10 @@ template <typename Scalar>
 // definite and well conditioned, for which the closed-form inverse is exact to rounding and far
 // cheaper than a factorization. Scalar loops over the symmetric entries, not Eigen products: the
 // 3x3 products of doubles are neither inlined nor well vectorized (odd sizes, packets of two).
+// Inlined into its callers, so that the entries of the sums it does not read (C, the lower
+// triangles, which the generated hub writes) are not stored.
 template <typename Scalar>
-Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s) {
+[[gnu::always_inline]] inline Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s) {
   using Mat3S = Eigen::Matrix<Scalar, 3, 3>;
   const auto sym = [](const Mat3S& m, int i, int j) -> const Scalar& { return i <= j ? m(i, j) : m(j, i); };
   const Mat3S cofA = symmetricCofactors(s.A);
