@@ -63,8 +63,7 @@ Diagnostics diagnostics(const Model& model, const Eigen::VectorXd& x) {
   d.r_CN_N = r_BN_N + dcm_NB * c_B;
   d.v_CN_N = v_BN_N + dcm_NB * (omega_BN_B.cross(c_B) + cPrime_B);
   d.linearMomentum_N = dcm_NB * P_B;
-  const double mu = model.gravityMu();
-  const double gravityPotential = mu != 0 ? -mu * mass / d.r_CN_N.norm() : 0.0;
+  const double gravityPotential = detail::gravityPotential(model.gravityMu(), mass, d.r_CN_N);
 
   d.totalEnergy = kinetic + potential + gravityPotential;
   // H_N = sum (r_BN + r_iB) x m v_i + I w = r_BN x P + H_B.

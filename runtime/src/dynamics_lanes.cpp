@@ -31,7 +31,7 @@ namespace {
 // Writes u's actuator entries into their lanes (the scalar path's applyInputs, for the lanes).
 void applyLaneInputs(const Model& model, detail::EffectorLanes& lanes, const Eigen::VectorXd& u) {
   const InputLayout& L = model.inputs();
-  if (L.size() == InputLayout::kNumLoads) return;  // no actuators: nothing to write
+  if (!L.hasActuators()) return;  // nothing to write
   forEachEffectorType([&](auto tag) {
     using Tag = decltype(tag);
     constexpr int b = detail::blockOf<Tag::template Type>();

@@ -70,7 +70,8 @@ struct WorkspaceTpl {
 
   // [rDDot_BN_N; omegaDot_BN_B; qDDot] of the last accelerations() call (StateLayout order).
   VectorX<Scalar> acc;
-  // Every body's back-substitution terms, by StateLayout block (the hub's first).
+  // Every effector's back-substitution terms, by StateLayout block. The hub's slot (block 0)
+  // stays empty: its terms are written straight into the sums (detail::HubSums).
   typename detail::TermsTuple<Scalar, gen::EffectorTypes>::type backSub;
   // The SIMD effector lanes (double workspaces only).
   detail::EffectorLanesHandle lanes;

@@ -77,6 +77,8 @@ class InputLayout {
   explicit InputLayout(const StateLayout& layout) { renumber(layout); }
 
   Eigen::Index size() const { return size_; }
+  // Whether any effector has actuator inputs (else u is the hub's loads only).
+  bool hasActuators() const { return size_ != kNumLoads; }
   // Actuator scalars per effector of block b, and the input index of effector `index`'s first.
   Eigen::Index perEffector(int block) const { return perEffector_[static_cast<std::size_t>(block)]; }
   Eigen::Index offset(int block, std::size_t index) const {

@@ -11,6 +11,13 @@
 
 namespace backsub::detail {
 
+// The gravity potential -mu m / |r_CN_N| of the system's mass m at r_CN_N, 0 when gravity is off
+// (mu = 0): diagnostics()'s and the energy balance's.
+template <typename Scalar>
+Scalar gravityPotential(const Scalar& mu, const Scalar& mass, const Eigen::Matrix<Scalar, 3, 1>& r_CN_N) {
+  return Lanes<Scalar>::select(mu != Scalar(0), -mu * mass / r_CN_N.norm(), Scalar(0));
+}
+
 // Kinetic + spring potential (+ gravity potential when on), as diagnostics() sums them.
 template <typename Scalar>
 Scalar totalEnergy(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x) {
@@ -31,7 +38,7 @@ Scalar totalEnergy(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x) {
   const gen::FirstMoment<Scalar> m = firstMoment(model, x);
   const Vec3S r_CN_N = x.template segment<3>(StateLayout::kPosition) +
                        dcm_BN.transpose() * (m.firstMoment_B / m.mass);
-  return kinetic + potential + Lanes<Scalar>::select(mu != Scalar(0), -mu * m.mass / r_CN_N.norm(), Scalar(0));
+  return kinetic + potential + gravityPotential(mu, m.mass, r_CN_N);
 }
 
 // The inputs' and the dampers' power at state x: the external force and torque of u on the hub's

@@ -67,7 +67,7 @@ void checkInputSize(const ModelTpl<Scalar>& model, Eigen::Index size) {
 template <typename Scalar>
 void applyInputs(const ModelTpl<Scalar>& model, InputParams<Scalar>& in, const VectorX<Scalar>& u) {
   const InputLayout& L = model.inputs();
-  if (L.size() == InputLayout::kNumLoads) return;  // no actuators: nothing to write
+  if (!L.hasActuators()) return;  // nothing to write
   forEachEffectorType([&](auto tag) {
     using Tag = decltype(tag);
     constexpr int b = blockOf<Tag::template Type>();
