@@ -45,7 +45,9 @@ void resizeAll(Eigen::Index n, std::initializer_list<Eigen::VectorXd*> vectors) 
 }
 
 void requireFinite(const Eigen::VectorXd& x, double t) {
-  if (!x.allFinite()) {
+  // x - x is +0 in every finite entry and NaN in the others, so its sum is 0 exactly when every
+  // entry is finite: one vectorized pass, where allFinite compares every entry twice.
+  if (!((x - x).sum() == 0.0)) {
     throw std::runtime_error("integration: the state became non-finite at t = " +
                              formatRoundTrip(t) + " s");
   }
