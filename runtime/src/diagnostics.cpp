@@ -6,7 +6,9 @@
 
 namespace backsub {
 
-Diagnostics diagnostics(const Model& model, const Eigen::VectorXd& x) {
+// Flattened: every body's generated massProperties and energyMomentum inlined here, so that what
+// this function does not read of them (the inertias and their rates) is not computed.
+[[gnu::flatten]] Diagnostics diagnostics(const Model& model, const Eigen::VectorXd& x) {
   checkStateSize(model, x.size());
   const Vec3 r_BN_N = x.segment<3>(StateLayout::kPosition);
   const Vec3 v_BN_N = x.segment<3>(StateLayout::kVelocity);
