@@ -137,7 +137,9 @@ int runSimulate(const Options& o) {
     ProgressBar progress(sim.duration);
     const OutputCallback onOutput = [&](double t, const Eigen::VectorXd& state) {
       const auto start = Clock::now();
-      if (!state.allFinite()) {
+      // x - x is +0 in every finite entry and NaN in the others: one vectorized sum instead of
+      // allFinite's two comparisons per entry.
+      if (!((state - state).sum() == 0.0)) {
         throw std::runtime_error("the simulation diverged: non-finite state at t = " +
                                  formatRoundTrip(t) + " s");
       }

@@ -13,6 +13,10 @@ target_compile_features(backsub PUBLIC cxx_std_17)
 target_compile_definitions(backsub PUBLIC ${BACKSUB_EIGEN_ABI})
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp PROPERTIES
   COMPILE_DEFINITIONS BACKSUB_VERSION="${PROJECT_VERSION}")
+# The integrators' loops over the state (RK4's stages, the finiteness check: Eigen's loops over a
+# dynamic vector, one packet per iteration) unrolled: the same operations in fewer instructions.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/integrators.cpp PROPERTIES
+  COMPILE_OPTIONS -funroll-loops)
 set_target_properties(backsub PROPERTIES POSITION_INDEPENDENT_CODE ON)
 backsub_strict_warnings(backsub)
 set_target_properties(backsub PROPERTIES EXPORT_NAME backsub)

@@ -38,7 +38,8 @@ constexpr double kSafety = 0.9;
 constexpr double kMinFactor = 0.2;
 constexpr double kMaxFactor = 5.0;
 
-void resizeAll(Eigen::Index n, std::initializer_list<Eigen::VectorXd*> vectors) {
+// Inlined: called by every step, where it is five size comparisons.
+[[gnu::always_inline]] inline void resizeAll(Eigen::Index n, std::initializer_list<Eigen::VectorXd*> vectors) {
   for (Eigen::VectorXd* v : vectors) {
     if (v->size() != n) v->resize(n);
   }
