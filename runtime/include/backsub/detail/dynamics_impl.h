@@ -128,8 +128,8 @@ void stateDerivative(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
       const Scalar* qDDot = acc.data() + L.accelerationIndex(s.kBlock, 0);
 #pragma GCC unroll 2
       for (std::size_t j = 0; j < count; ++j) {
-        // Both read before either is written: x and acc may not alias xDot, and the pair of
-        // one-coordinate effectors' entries is then one store.
+        // Both read before either is written (x and acc must not alias xDot), so that the pair of
+        // a one-coordinate effector's entries is one store.
         std::array<Scalar, 2 * N> column;
 #pragma GCC unroll 8
         for (int k = 0; k < N; ++k) {
