@@ -6,7 +6,9 @@
 
 namespace backsub {
 
-Diagnostics diagnostics(const Model& model, const Eigen::VectorXd& x) {
+// Flattened: every body's generated massProperties and energyMomentum inlined here, so that what
+// this function does not read of them (the inertias and their rates) is not computed.
+[[gnu::flatten]] Diagnostics diagnostics(const Model& model, const Eigen::VectorXd& x) {
   checkStateSize(model, x.size());
   const Vec3 r_BN_N = x.segment<3>(StateLayout::kPosition);
   const Vec3 v_BN_N = x.segment<3>(StateLayout::kVelocity);
@@ -63,8 +65,7 @@ Diagnostics diagnostics(const Model& model, const Eigen::VectorXd& x) {
   d.r_CN_N = r_BN_N + dcm_NB * c_B;
   d.v_CN_N = v_BN_N + dcm_NB * (omega_BN_B.cross(c_B) + cPrime_B);
   d.linearMomentum_N = dcm_NB * P_B;
-  const double mu = model.gravityMu();
-  const double gravityPotential = mu != 0 ? -mu * mass / d.r_CN_N.norm() : 0.0;
+  const double gravityPotential = detail::gravityPotential(model.gravityMu(), mass, d.r_CN_N);
 
   d.totalEnergy = kinetic + potential + gravityPotential;
   // H_N = sum (r_BN + r_iB) x m v_i + I w = r_BN x P + H_B.

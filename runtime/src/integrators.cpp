@@ -38,14 +38,17 @@ constexpr double kSafety = 0.9;
 constexpr double kMinFactor = 0.2;
 constexpr double kMaxFactor = 5.0;
 
-void resizeAll(Eigen::Index n, std::initializer_list<Eigen::VectorXd*> vectors) {
+// Inlined: called by every step, where it is five size comparisons.
+[[gnu::always_inline]] inline void resizeAll(Eigen::Index n, std::initializer_list<Eigen::VectorXd*> vectors) {
   for (Eigen::VectorXd* v : vectors) {
     if (v->size() != n) v->resize(n);
   }
 }
 
 void requireFinite(const Eigen::VectorXd& x, double t) {
-  if (!x.allFinite()) {
+  // x - x is +0 in every finite entry and NaN in the others, so its sum is 0 exactly when every
+  // entry is finite: one vectorized pass, where allFinite compares every entry twice.
+  if (!((x - x).sum() == 0.0)) {
     throw std::runtime_error("integration: the state became non-finite at t = " +
                              formatRoundTrip(t) + " s");
   }

@@ -70,7 +70,8 @@ struct WorkspaceTpl {
 
   // [rDDot_BN_N; omegaDot_BN_B; qDDot] of the last accelerations() call (StateLayout order).
   VectorX<Scalar> acc;
-  // Every body's back-substitution terms, by StateLayout block (the hub's first).
+  // Every effector's back-substitution terms, by StateLayout block. The hub's slot (block 0)
+  // stays empty: its terms are written straight into the sums (detail::HubSums).
   typename detail::TermsTuple<Scalar, gen::EffectorTypes>::type backSub;
   // The SIMD effector lanes (double workspaces only).
   detail::EffectorLanesHandle lanes;
@@ -149,7 +150,7 @@ template <typename Scalar, int N>
 void addToHubSums(const gen::BackSubTerms<Scalar, N>& t, HubSums<Scalar>* s);
 // [rDDot_BN_B; omegaDot_BN_B] from the hub's blocks: the Schur complement.
 template <typename Scalar>
-Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s);
+inline Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s);
 
 // acc's first three entries: the gravity-free rDDot_BN_B in, rDDot_BN_N with gravity out.
 template <typename Scalar>

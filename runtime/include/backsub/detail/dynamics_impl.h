@@ -1,6 +1,7 @@
 #pragma once
 // Definitions of the templates declared in dynamics.h; include dynamics.h, not this file.
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -65,18 +66,22 @@ void accelerations(const ModelTpl<Scalar>& model, WorkspaceTpl<Scalar>& ws, cons
                                      typename gen::Hub<Scalar>::Coords(), omega_BN_B, &sum);
   sum.vecTrans += u.template segment<3>(InputLayout::kForce);
   sum.vecRot += u.template segment<3>(InputLayout::kTorque);
-  forEachBodyState(model, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
-    using Store = std::decay_t<decltype(s)>;
-    if constexpr (Store::kBlock > 0) {
-      auto& terms = detail::termsOf(ws, s)[i];
-      Store::Type::backSubstitution(ws.inputs.of(s, i), s.constants[i], q, qDot, omega_BN_B, &terms);
-      detail::addToHubSums(terms, &sum);
-    }
-  });
+  // The hub alone has no effectors' terms to sum or to back-substitute: no type's list to visit.
+  const bool effectors = model.layout().numCoordinates() > 0;
+  if (effectors) {
+    forEachBodyState(model, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
+      using Store = std::decay_t<decltype(s)>;
+      if constexpr (Store::kBlock > 0) {
+        auto& terms = detail::termsOf(ws, s)[i];
+        Store::Type::backSubstitution(ws.inputs.of(s, i), s.constants[i], q, qDot, omega_BN_B, &terms);
+        detail::addToHubSums(terms, &sum);
+      }
+    });
+  }
 
   const Eigen::Matrix<Scalar, 6, 1> hubAcc = detail::solveHub(sum);  // BackSubTerms::ab's columns
   ws.acc.template head<6>() = hubAcc;
-  model.forEachStore([&](const auto& s) {
+  if (effectors) model.forEachStore([&](const auto& s) {
     constexpr int N = std::decay_t<decltype(s)>::kN;
     if constexpr (N > 0) {
       const auto& terms = detail::termsOf(ws, s);
@@ -109,19 +114,31 @@ void stateDerivative(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
   xDot->template segment<3>(L.kAttitude) =
       mrpRate(x.template segment<3>(L.kAttitude), x.template segment<3>(L.kRate));
   xDot->template segment<3>(L.kRate) = acc.template segment<3>(L.kAngularAcceleration);
+  if (L.numCoordinates() == 0) return;
   // A type's block is one matrix of its effectors' [q; qDot] columns (state_layout.h), and its
-  // accelerations one of their qDDot columns: two block copies per type.
+  // accelerations one of their qDDot columns: per effector, qDot then qDDot into its column.
   model.forEachStore([&](const auto& s) {
     constexpr int N = std::decay_t<decltype(s)>::kN;
     if constexpr (N > 0) {
-      const auto count = static_cast<Eigen::Index>(s.params.size());
+      const std::size_t count = s.params.size();
       if (count == 0) return;
       const Eigen::Index first = L.coordinates(s.kBlock, 0);
-      using Columns = Eigen::Matrix<Scalar, 2 * N, Eigen::Dynamic>;
-      Eigen::Map<Columns> out(xDot->data() + first, 2 * N, count);
-      out.template topRows<N>() = Eigen::Map<const Columns>(x.data() + first, 2 * N, count).template bottomRows<N>();
-      out.template bottomRows<N>() = Eigen::Map<const Eigen::Matrix<Scalar, N, Eigen::Dynamic>>(
-          acc.data() + L.accelerationIndex(s.kBlock, 0), N, count);
+      Scalar* out = xDot->data() + first;
+      const Scalar* rate = x.data() + first + N;
+      const Scalar* qDDot = acc.data() + L.accelerationIndex(s.kBlock, 0);
+#pragma GCC unroll 2
+      for (std::size_t j = 0; j < count; ++j) {
+        // Both read before either is written (x and acc must not alias xDot), so that the pair of
+        // a one-coordinate effector's entries is one store.
+        std::array<Scalar, 2 * N> column;
+#pragma GCC unroll 8
+        for (int k = 0; k < N; ++k) {
+          column[static_cast<std::size_t>(k)] = rate[2 * N * j + static_cast<std::size_t>(k)];
+          column[static_cast<std::size_t>(N + k)] = qDDot[N * j + static_cast<std::size_t>(k)];
+        }
+#pragma GCC unroll 16
+        for (int k = 0; k < 2 * N; ++k) out[2 * N * j + static_cast<std::size_t>(k)] = column[static_cast<std::size_t>(k)];
+      }
     }
   });
 }
@@ -195,36 +212,39 @@ template <typename Scalar>
 // definite and well conditioned, for which the closed-form inverse is exact to rounding and far
 // cheaper than a factorization. Scalar loops over the symmetric entries, not Eigen products: the
 // 3x3 products of doubles are neither inlined nor well vectorized (odd sizes, packets of two).
+// Inlined into its callers, so that the entries of the sums it does not read (C, the lower
+// triangles, which the generated hub writes) are not stored.
 template <typename Scalar>
-Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s) {
+[[gnu::always_inline]] inline Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s) {
   using Mat3S = Eigen::Matrix<Scalar, 3, 3>;
   const auto sym = [](const Mat3S& m, int i, int j) -> const Scalar& { return i <= j ? m(i, j) : m(j, i); };
   const Mat3S cofA = symmetricCofactors(s.A);
   const Scalar detAInv = Scalar(1) / (s.A(0, 0) * cofA(0, 0) + s.A(0, 1) * cofA(0, 1) + s.A(0, 2) * cofA(0, 2));
-  // A^-1 [B vecTrans]: its columns 0-2 A^-1 B, 3 A^-1 vecTrans.
-  Eigen::Matrix<Scalar, 3, 4> AinvBv;
-#pragma GCC unroll 4
-  for (int j = 0; j < 4; ++j) {
-    const auto col = [&](int k) -> const Scalar& { return j < 3 ? s.B(k, j) : s.vecTrans(k); };
+  // A^-1 [B vecTrans] by rows of four (its columns 0-2 A^-1 B, 3 A^-1 vecTrans): in double,
+  // two packets a row. Each entry's operations are the scalar loop's, in its order:
+  // (c_i0 b_0j + c_i1 b_1j + c_i2 b_2j) / det A.
+  using Row4 = Eigen::Matrix<Scalar, 1, 4>;
+  std::array<Row4, 3> Bv;
 #pragma GCC unroll 3
-    for (int i = 0; i < 3; ++i) {
-      AinvBv(i, j) = (sym(cofA, i, 0) * col(0) + sym(cofA, i, 1) * col(1) + sym(cofA, i, 2) * col(2)) * detAInv;
-    }
+  for (int k = 0; k < 3; ++k) {
+    Bv[static_cast<std::size_t>(k)] = Row4(s.B(k, 0), s.B(k, 1), s.B(k, 2), s.vecTrans(k));
   }
-  // B^T A^-1 [B vecTrans], the Schur complement's upper triangle and right-hand side.
+  std::array<Row4, 3> AinvBv;
+#pragma GCC unroll 3
+  for (int i = 0; i < 3; ++i) {
+    AinvBv[static_cast<std::size_t>(i)] =
+        (sym(cofA, i, 0) * Bv[0] + sym(cofA, i, 1) * Bv[1] + sym(cofA, i, 2) * Bv[2]) * detAInv;
+  }
+  // B^T A^-1 [B vecTrans] by rows, of which the Schur complement's upper triangle and the
+  // right-hand side are read.
   Mat3S schur;
   Eigen::Matrix<Scalar, 3, 1> rhs;
 #pragma GCC unroll 3
   for (int i = 0; i < 3; ++i) {
-#pragma GCC unroll 4
-    for (int j = i; j < 4; ++j) {
-      const Scalar BtAinv = s.B(0, i) * AinvBv(0, j) + s.B(1, i) * AinvBv(1, j) + s.B(2, i) * AinvBv(2, j);
-      if (j < 3) {
-        schur(i, j) = s.D(i, j) - BtAinv;
-      } else {
-        rhs(i) = s.vecRot(i) - BtAinv;
-      }
-    }
+    const Row4 BtAinv = s.B(0, i) * AinvBv[0] + s.B(1, i) * AinvBv[1] + s.B(2, i) * AinvBv[2];
+#pragma GCC unroll 3
+    for (int j = i; j < 3; ++j) schur(i, j) = s.D(i, j) - BtAinv(j);
+    rhs(i) = s.vecRot(i) - BtAinv(3);
   }
   const Mat3S cofS = symmetricCofactors(schur);
   const Scalar detSInv = Scalar(1) / (schur(0, 0) * cofS(0, 0) + schur(0, 1) * cofS(0, 1) + schur(0, 2) * cofS(0, 2));
@@ -235,7 +255,8 @@ Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s) {
   }
 #pragma GCC unroll 3
   for (int i = 0; i < 3; ++i) {
-    hubAcc(i) = AinvBv(i, 3) - (AinvBv(i, 0) * hubAcc(3) + AinvBv(i, 1) * hubAcc(4) + AinvBv(i, 2) * hubAcc(5));
+    const Row4& a = AinvBv[static_cast<std::size_t>(i)];
+    hubAcc(i) = a(3) - (a(0) * hubAcc(3) + a(1) * hubAcc(4) + a(2) * hubAcc(5));
   }
   return hubAcc;
 }
