@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include <backsub/control.h>
+#include <backsub/detail/finite.h>
 
 #include "cli.h"
 #include "input.h"
@@ -137,9 +138,7 @@ int runSimulate(const Options& o) {
     ProgressBar progress(sim.duration);
     const OutputCallback onOutput = [&](double t, const Eigen::VectorXd& state) {
       const auto start = Clock::now();
-      // x - x is +0 in every finite entry and NaN in the others: one vectorized sum instead of
-      // allFinite's two comparisons per entry.
-      if (!((state - state).sum() == 0.0)) {
+      if (!backsub::detail::allEntriesFinite(state)) {
         throw std::runtime_error("the simulation diverged: non-finite state at t = " +
                                  formatRoundTrip(t) + " s");
       }

@@ -2,6 +2,7 @@
 #include <backsub/param_rules.h>
 
 #include <backsub/detail/rk4.h>
+#include <backsub/detail/finite.h>
 #include <backsub/errors.h>
 #include <backsub/mrp.h>
 #include <backsub/scenario.h>
@@ -46,9 +47,7 @@ constexpr double kMaxFactor = 5.0;
 }
 
 void requireFinite(const Eigen::VectorXd& x, double t) {
-  // x - x is +0 in every finite entry and NaN in the others, so its sum is 0 exactly when every
-  // entry is finite: one vectorized pass, where allFinite compares every entry twice.
-  if (!((x - x).sum() == 0.0)) {
+  if (!detail::allEntriesFinite(x)) {
     throw std::runtime_error("integration: the state became non-finite at t = " +
                              formatRoundTrip(t) + " s");
   }
