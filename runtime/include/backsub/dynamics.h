@@ -145,9 +145,9 @@ namespace detail {
 // so only they need the sums; C keeps the hub's own terms.
 template <typename Scalar>
 using HubSums = gen::BackSubTerms<Scalar, 0>;
-// Adds a body's terms to the entries of the sums that are read.
+// Adds the terms of a type's bodies, in order, to the entries of the sums that are read.
 template <typename Scalar, int N>
-void addToHubSums(const gen::BackSubTerms<Scalar, N>& t, HubSums<Scalar>* s);
+void addToHubSums(const std::vector<gen::BackSubTerms<Scalar, N>>& terms, HubSums<Scalar>* s);
 // [rDDot_BN_B; omegaDot_BN_B] from the hub's blocks: the Schur complement.
 template <typename Scalar>
 inline Eigen::Matrix<Scalar, 6, 1> solveHub(const HubSums<Scalar>& s);

@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace backsub {
 
@@ -72,10 +74,13 @@ void accelerations(const ModelTpl<Scalar>& model, WorkspaceTpl<Scalar>& ws, cons
     forEachBodyState(model, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
       using Store = std::decay_t<decltype(s)>;
       if constexpr (Store::kBlock > 0) {
-        auto& terms = detail::termsOf(ws, s)[i];
-        Store::Type::backSubstitution(ws.inputs.of(s, i), s.constants[i], q, qDot, omega_BN_B, &terms);
-        detail::addToHubSums(terms, &sum);
+        Store::Type::backSubstitution(ws.inputs.of(s, i), s.constants[i], q, qDot, omega_BN_B,
+                                      &detail::termsOf(ws, s)[i]);
       }
+    });
+    // Summed after every term is out, type by type in the order above: the same sums, bit for bit.
+    model.forEachStore([&](const auto& s) {
+      if constexpr (std::decay_t<decltype(s)>::kBlock > 0) detail::addToHubSums(detail::termsOf(ws, s), &sum);
     });
   }
 
@@ -174,23 +179,35 @@ Eigen::Matrix<Scalar, 3, 1> gravity_N(const ModelTpl<Scalar>& model, const Vecto
 }
 
 namespace detail {
+// Entry k (0..26) of the sums that are read: A's upper triangle and vecTrans (0..8), D's and
+// vecRot (9..17), B (18..26); T is BackSubTerms of any N.
+template <int K, class T>
+[[gnu::always_inline]] inline auto& hubSumEntry(T& t) {
+  constexpr int kRow[6] = {0, 0, 1, 0, 1, 2}, kCol[6] = {0, 1, 1, 2, 2, 2};
+  if constexpr (K < 6) return t.A(kRow[K], kCol[K]);
+  else if constexpr (K < 9) return t.vecTrans(K - 6);
+  else if constexpr (K < 15) return t.D(kRow[K - 9], kCol[K - 9]);
+  else if constexpr (K < 18) return t.vecRot(K - 15);
+  else return t.B((K - 18) % 3, (K - 18) / 3);
+}
+
+// Nine of the sums at a time, kept in registers over the type's bodies: a load and an add per
+// body and entry, each sum's additions in the bodies' order.
+template <int First, typename Scalar, int N, int... K>
+[[gnu::always_inline]] inline void addNineToHubSums(const std::vector<gen::BackSubTerms<Scalar, N>>& terms,
+                                                   HubSums<Scalar>* s, std::integer_sequence<int, K...>) {
+  Scalar acc[] = {hubSumEntry<First + K>(*s)...};
+  for (const auto& t : terms) ((acc[K] += hubSumEntry<First + K>(t)), ...);
+  ((hubSumEntry<First + K>(*s) = acc[K]), ...);
+}
+
 template <typename Scalar, int N>
-void addToHubSums(const gen::BackSubTerms<Scalar, N>& t, HubSums<Scalar>* s) {
-  if constexpr (std::is_floating_point_v<Scalar>) {
-    // Whole matrices: Eigen's packets add them in fewer instructions than the triangles' scalars.
-    s->A += t.A;
-    s->D += t.D;
-  } else {
-    for (int j = 0; j < 3; ++j) {
-      for (int i = 0; i <= j; ++i) {
-        s->A(i, j) += t.A(i, j);
-        s->D(i, j) += t.D(i, j);
-      }
-    }
-  }
-  s->B += t.B;
-  s->vecTrans += t.vecTrans;
-  s->vecRot += t.vecRot;
+void addToHubSums(const std::vector<gen::BackSubTerms<Scalar, N>>& terms, HubSums<Scalar>* s) {
+  if (terms.empty()) return;
+  const auto nine = std::make_integer_sequence<int, 9>();
+  addNineToHubSums<0>(terms, s, nine);
+  addNineToHubSums<9>(terms, s, nine);
+  addNineToHubSums<18>(terms, s, nine);
 }
 
 // The cofactors of a symmetric 3x3 matrix from its upper triangle, upper triangle only: its
