@@ -19,8 +19,10 @@ Scalar gravityPotential(const Scalar& mu, const Scalar& mass, const Eigen::Matri
 }
 
 // Kinetic + spring potential (+ gravity potential when on), as diagnostics() sums them.
+// Flattened (every generated call inlined), so that the momenta energyMomentum also computes,
+// which nothing here reads, are dropped by the compiler: the balance asks for it every step.
 template <typename Scalar>
-Scalar totalEnergy(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x) {
+[[gnu::flatten]] Scalar totalEnergy(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x) {
   using Vec3S = Eigen::Matrix<Scalar, 3, 1>;
   const Eigen::Matrix<Scalar, 3, 3> dcm_BN = dcmFromMrp(x.template segment<3>(StateLayout::kAttitude));
   const Vec3S omega_BN_B = x.template segment<3>(StateLayout::kRate);
@@ -46,7 +48,7 @@ Scalar totalEnergy(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x) {
 // *damper). `params` holds u's actuator entries (applyInputs; a workspace's after a derivative
 // call at u).
 template <typename Scalar>
-void loadPowers(const ModelTpl<Scalar>& model, const InputParams<Scalar>& params, const VectorX<Scalar>& x,
+[[gnu::flatten]] void loadPowers(const ModelTpl<Scalar>& model, const InputParams<Scalar>& params, const VectorX<Scalar>& x,
                 const VectorX<Scalar>& u, Scalar* input, Scalar* damper) {
   const Eigen::Matrix<Scalar, 3, 1> v_BN_B =
       dcmFromMrp(x.template segment<3>(StateLayout::kAttitude)) * x.template segment<3>(StateLayout::kVelocity);
