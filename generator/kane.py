@@ -74,9 +74,10 @@ def derive(model: Model) -> Derivation:
         first_moment += m * r
         inertia_B += I_c + m * ((r.T * r)[0, 0] * sp.eye(3) - r * r.T)
         v = V_B + r_prime + OMEGA.cross(r)
-        kinetic += m * (v.T * v)[0, 0] / 2 + (omega_body.T * I_omega)[0, 0] / 2
+        omega_F = body.dcm_FB * omega_body  # the rotational part in the body frame: fewer operations
+        kinetic += m * (v.T * v)[0, 0] / 2 + (omega_F.T * body.inertia_F * omega_F)[0, 0] / 2
         momentum += m * v
-        angular_momentum += m * r.cross(v) + I_omega
+        angular_momentum += m * r.cross(v) + body.dcm_FB.T * (body.inertia_F * omega_F)
 
     loads = nonconservative_forces(model)
     for i, c in enumerate(model.coordinates):

@@ -455,45 +455,39 @@ struct HingedRigidBody {
   }
 
   // Kinetic and potential energy, linear momentum and angular momentum about B.
-  // Total ops: 192, temporaries: 28
+  // Total ops: 132, temporaries: 22
   static void energyMomentum(const Params& p, const Coords& q, const Coords& qDot, const Vec3<Scalar>& v_BN_B, const Vec3<Scalar>& omega_BN_B, EnergyMomentum<Scalar>* out) {
     const auto [sin0, cos0] = sincos(Scalar(q(0)));
-    const Scalar tmp0 = cos0*p.dcm_HB(2, 2) + p.dcm_HB(0, 2)*sin0;
-    const Scalar tmp1 = p.d*qDot(0);
-    const Scalar tmp2 = cos0*p.dcm_HB(0, 1) - (p.dcm_HB(2, 1)*sin0);
-    const Scalar tmp3 = -(p.d*tmp2) + p.r_HB_B(1);
-    const Scalar tmp4 = cos0*p.dcm_HB(0, 0) - (p.dcm_HB(2, 0)*sin0);
-    const Scalar tmp5 = -(p.d*tmp4) + p.r_HB_B(0);
-    const Scalar tmp6 = omega_BN_B(0)*tmp3 - (omega_BN_B(1)*tmp5) + tmp0*tmp1 + v_BN_B(2);
-    const Scalar tmp7 = cos0*p.dcm_HB(2, 1) + p.dcm_HB(0, 1)*sin0;
-    const Scalar tmp8 = cos0*p.dcm_HB(0, 2) - (p.dcm_HB(2, 2)*sin0);
-    const Scalar tmp9 = -(p.d*tmp8) + p.r_HB_B(2);
-    const Scalar tmp10 = -(omega_BN_B(0)*tmp9) + omega_BN_B(2)*tmp5 + tmp1*tmp7 + v_BN_B(1);
-    const Scalar tmp11 = cos0*p.dcm_HB(2, 0) + p.dcm_HB(0, 0)*sin0;
-    const Scalar tmp12 = omega_BN_B(1)*tmp9 - (omega_BN_B(2)*tmp3) + tmp1*tmp11 + v_BN_B(0);
-    const Scalar tmp13 = omega_BN_B(0) + p.dcm_HB(1, 0)*qDot(0);
-    const Scalar tmp14 = p.I_Sc_S(0, 1)*tmp4 + p.I_Sc_S(1, 1)*p.dcm_HB(1, 0) + p.I_Sc_S(1, 2)*tmp11;
-    const Scalar tmp15 = p.I_Sc_S(0, 2)*tmp4 + p.I_Sc_S(1, 2)*p.dcm_HB(1, 0) + p.I_Sc_S(2, 2)*tmp11;
-    const Scalar tmp16 = p.I_Sc_S(0, 0)*tmp4 + p.I_Sc_S(0, 1)*p.dcm_HB(1, 0) + p.I_Sc_S(0, 2)*tmp11;
-    const Scalar tmp17 = omega_BN_B(1) + p.dcm_HB(1, 1)*qDot(0);
-    const Scalar tmp18 = omega_BN_B(2) + p.dcm_HB(1, 2)*qDot(0);
-    const Scalar tmp19 = tmp13*(p.dcm_HB(1, 0)*tmp14 + tmp11*tmp15 + tmp16*tmp4) + tmp17*(p.dcm_HB(1, 1)*tmp14 + tmp15*tmp7 + tmp16*tmp2) + tmp18*(p.dcm_HB(1, 2)*tmp14 + tmp0*tmp15 + tmp16*tmp8);
-    const Scalar tmp20 = p.I_Sc_S(0, 1)*tmp2 + p.I_Sc_S(1, 1)*p.dcm_HB(1, 1) + p.I_Sc_S(1, 2)*tmp7;
-    const Scalar tmp21 = p.I_Sc_S(0, 2)*tmp2 + p.I_Sc_S(1, 2)*p.dcm_HB(1, 1) + p.I_Sc_S(2, 2)*tmp7;
-    const Scalar tmp22 = p.I_Sc_S(0, 0)*tmp2 + p.I_Sc_S(0, 1)*p.dcm_HB(1, 1) + p.I_Sc_S(0, 2)*tmp7;
-    const Scalar tmp23 = tmp13*(p.dcm_HB(1, 0)*tmp20 + tmp11*tmp21 + tmp22*tmp4) + tmp17*(p.dcm_HB(1, 1)*tmp20 + tmp2*tmp22 + tmp21*tmp7) + tmp18*(p.dcm_HB(1, 2)*tmp20 + tmp0*tmp21 + tmp22*tmp8);
-    const Scalar tmp24 = p.I_Sc_S(0, 1)*tmp8 + p.I_Sc_S(1, 1)*p.dcm_HB(1, 2) + p.I_Sc_S(1, 2)*tmp0;
-    const Scalar tmp25 = p.I_Sc_S(0, 2)*tmp8 + p.I_Sc_S(1, 2)*p.dcm_HB(1, 2) + p.I_Sc_S(2, 2)*tmp0;
-    const Scalar tmp26 = p.I_Sc_S(0, 0)*tmp8 + p.I_Sc_S(0, 1)*p.dcm_HB(1, 2) + p.I_Sc_S(0, 2)*tmp0;
-    const Scalar tmp27 = tmp13*(p.dcm_HB(1, 0)*tmp24 + tmp11*tmp25 + tmp26*tmp4) + tmp17*(p.dcm_HB(1, 1)*tmp24 + tmp2*tmp26 + tmp25*tmp7) + tmp18*(p.dcm_HB(1, 2)*tmp24 + tmp0*tmp25 + tmp26*tmp8);
-    out->kineticEnergy = ((Scalar(1) / Scalar(2)))*p.mass*((tmp10*tmp10) + (tmp12*tmp12) + (tmp6*tmp6)) + ((Scalar(1) / Scalar(2)))*tmp13*tmp19 + ((Scalar(1) / Scalar(2)))*tmp17*tmp23 + ((Scalar(1) / Scalar(2)))*tmp18*tmp27;
+    const Scalar tmp0 = omega_BN_B(0) + p.dcm_HB(1, 0)*qDot(0);
+    const Scalar tmp1 = omega_BN_B(1) + p.dcm_HB(1, 1)*qDot(0);
+    const Scalar tmp2 = omega_BN_B(2) + p.dcm_HB(1, 2)*qDot(0);
+    const Scalar tmp3 = p.dcm_HB(1, 0)*tmp0 + p.dcm_HB(1, 1)*tmp1 + p.dcm_HB(1, 2)*tmp2;
+    const Scalar tmp4 = cos0*p.dcm_HB(2, 0) + p.dcm_HB(0, 0)*sin0;
+    const Scalar tmp5 = cos0*p.dcm_HB(2, 1) + p.dcm_HB(0, 1)*sin0;
+    const Scalar tmp6 = cos0*p.dcm_HB(2, 2) + p.dcm_HB(0, 2)*sin0;
+    const Scalar tmp7 = tmp0*tmp4 + tmp1*tmp5 + tmp2*tmp6;
+    const Scalar tmp8 = cos0*p.dcm_HB(0, 0) - (p.dcm_HB(2, 0)*sin0);
+    const Scalar tmp9 = cos0*p.dcm_HB(0, 1) - (p.dcm_HB(2, 1)*sin0);
+    const Scalar tmp10 = cos0*p.dcm_HB(0, 2) - (p.dcm_HB(2, 2)*sin0);
+    const Scalar tmp11 = tmp0*tmp8 + tmp1*tmp9 + tmp10*tmp2;
+    const Scalar tmp12 = p.I_Sc_S(0, 1)*tmp11 + p.I_Sc_S(1, 1)*tmp3 + p.I_Sc_S(1, 2)*tmp7;
+    const Scalar tmp13 = p.d*qDot(0);
+    const Scalar tmp14 = -(p.d*tmp9) + p.r_HB_B(1);
+    const Scalar tmp15 = -(p.d*tmp8) + p.r_HB_B(0);
+    const Scalar tmp16 = omega_BN_B(0)*tmp14 - (omega_BN_B(1)*tmp15) + tmp13*tmp6 + v_BN_B(2);
+    const Scalar tmp17 = -(p.d*tmp10) + p.r_HB_B(2);
+    const Scalar tmp18 = -(omega_BN_B(0)*tmp17) + omega_BN_B(2)*tmp15 + tmp13*tmp5 + v_BN_B(1);
+    const Scalar tmp19 = omega_BN_B(1)*tmp17 - (omega_BN_B(2)*tmp14) + tmp13*tmp4 + v_BN_B(0);
+    const Scalar tmp20 = p.I_Sc_S(0, 2)*tmp11 + p.I_Sc_S(1, 2)*tmp3 + p.I_Sc_S(2, 2)*tmp7;
+    const Scalar tmp21 = p.I_Sc_S(0, 0)*tmp11 + p.I_Sc_S(0, 1)*tmp3 + p.I_Sc_S(0, 2)*tmp7;
+    out->kineticEnergy = ((Scalar(1) / Scalar(2)))*p.mass*((tmp16*tmp16) + (tmp18*tmp18) + (tmp19*tmp19)) + ((Scalar(1) / Scalar(2)))*tmp11*tmp21 + ((Scalar(1) / Scalar(2)))*tmp12*tmp3 + ((Scalar(1) / Scalar(2)))*tmp20*tmp7;
     out->potentialEnergy = ((Scalar(1) / Scalar(2)))*p.k*(q(0)*q(0));
-    out->linearMomentum_B(0) = p.mass*tmp12;
-    out->linearMomentum_B(1) = p.mass*tmp10;
-    out->linearMomentum_B(2) = p.mass*tmp6;
-    out->angularMomentum_B(0) = p.mass*(-(tmp10*tmp9) + tmp3*tmp6) + tmp19;
-    out->angularMomentum_B(1) = p.mass*(tmp12*tmp9 - (tmp5*tmp6)) + tmp23;
-    out->angularMomentum_B(2) = p.mass*(tmp10*tmp5 - (tmp12*tmp3)) + tmp27;
+    out->linearMomentum_B(0) = p.mass*tmp19;
+    out->linearMomentum_B(1) = p.mass*tmp18;
+    out->linearMomentum_B(2) = p.mass*tmp16;
+    out->angularMomentum_B(0) = p.dcm_HB(1, 0)*tmp12 + p.mass*(tmp14*tmp16 - (tmp17*tmp18)) + tmp20*tmp4 + tmp21*tmp8;
+    out->angularMomentum_B(1) = p.dcm_HB(1, 1)*tmp12 + p.mass*(-(tmp15*tmp16) + tmp17*tmp19) + tmp20*tmp5 + tmp21*tmp9;
+    out->angularMomentum_B(2) = p.dcm_HB(1, 2)*tmp12 + p.mass*(-(tmp14*tmp19) + tmp15*tmp18) + tmp10*tmp21 + tmp20*tmp6;
   }
 
   // The power of the dampers and of the actuators (motors): qDot . Q of each role.

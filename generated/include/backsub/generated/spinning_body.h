@@ -478,44 +478,38 @@ struct SpinningBody {
   }
 
   // Kinetic and potential energy, linear momentum and angular momentum about B.
-  // Total ops: 212, temporaries: 27
+  // Total ops: 152, temporaries: 21
   static void energyMomentum(const Params& p, const Coords& q, const Coords& qDot, const Vec3<Scalar>& v_BN_B, const Vec3<Scalar>& omega_BN_B, EnergyMomentum<Scalar>* out) {
     const auto [sin0, cos0] = sincos(Scalar(q(0)));
-    const Scalar tmp0 = cos0*p.dcm_MB(1, 2) - (p.dcm_MB(0, 2)*sin0);
-    const Scalar tmp1 = cos0*p.dcm_MB(0, 2) + p.dcm_MB(1, 2)*sin0;
-    const Scalar tmp2 = cos0*p.dcm_MB(0, 1) + p.dcm_MB(1, 1)*sin0;
-    const Scalar tmp3 = cos0*p.dcm_MB(1, 1) - (p.dcm_MB(0, 1)*sin0);
-    const Scalar tmp4 = p.dcm_MB(2, 1)*p.r_ScM_S(2) + p.r_MB_B(1) + p.r_ScM_S(0)*tmp2 + p.r_ScM_S(1)*tmp3;
-    const Scalar tmp5 = cos0*p.dcm_MB(0, 0) + p.dcm_MB(1, 0)*sin0;
-    const Scalar tmp6 = cos0*p.dcm_MB(1, 0) - (p.dcm_MB(0, 0)*sin0);
-    const Scalar tmp7 = p.dcm_MB(2, 0)*p.r_ScM_S(2) + p.r_MB_B(0) + p.r_ScM_S(0)*tmp5 + p.r_ScM_S(1)*tmp6;
-    const Scalar tmp8 = omega_BN_B(0)*tmp4 - (omega_BN_B(1)*tmp7) + qDot(0)*(p.r_ScM_S(0)*tmp0 - (p.r_ScM_S(1)*tmp1)) + v_BN_B(2);
-    const Scalar tmp9 = p.dcm_MB(2, 2)*p.r_ScM_S(2) + p.r_MB_B(2) + p.r_ScM_S(0)*tmp1 + p.r_ScM_S(1)*tmp0;
-    const Scalar tmp10 = -(omega_BN_B(0)*tmp9) + omega_BN_B(2)*tmp7 + qDot(0)*(p.r_ScM_S(0)*tmp3 - (p.r_ScM_S(1)*tmp2)) + v_BN_B(1);
-    const Scalar tmp11 = omega_BN_B(1)*tmp9 - (omega_BN_B(2)*tmp4) + qDot(0)*(p.r_ScM_S(0)*tmp6 - (p.r_ScM_S(1)*tmp5)) + v_BN_B(0);
-    const Scalar tmp12 = omega_BN_B(0) + p.dcm_MB(2, 0)*qDot(0);
-    const Scalar tmp13 = p.I_Sc_S(0, 2)*tmp5 + p.I_Sc_S(1, 2)*tmp6 + p.I_Sc_S(2, 2)*p.dcm_MB(2, 0);
-    const Scalar tmp14 = p.I_Sc_S(0, 0)*tmp5 + p.I_Sc_S(0, 1)*tmp6 + p.I_Sc_S(0, 2)*p.dcm_MB(2, 0);
-    const Scalar tmp15 = p.I_Sc_S(0, 1)*tmp5 + p.I_Sc_S(1, 1)*tmp6 + p.I_Sc_S(1, 2)*p.dcm_MB(2, 0);
-    const Scalar tmp16 = omega_BN_B(1) + p.dcm_MB(2, 1)*qDot(0);
-    const Scalar tmp17 = omega_BN_B(2) + p.dcm_MB(2, 2)*qDot(0);
-    const Scalar tmp18 = tmp12*(p.dcm_MB(2, 0)*tmp13 + tmp14*tmp5 + tmp15*tmp6) + tmp16*(p.dcm_MB(2, 1)*tmp13 + tmp14*tmp2 + tmp15*tmp3) + tmp17*(p.dcm_MB(2, 2)*tmp13 + tmp0*tmp15 + tmp1*tmp14);
-    const Scalar tmp19 = p.I_Sc_S(0, 2)*tmp2 + p.I_Sc_S(1, 2)*tmp3 + p.I_Sc_S(2, 2)*p.dcm_MB(2, 1);
-    const Scalar tmp20 = p.I_Sc_S(0, 0)*tmp2 + p.I_Sc_S(0, 1)*tmp3 + p.I_Sc_S(0, 2)*p.dcm_MB(2, 1);
-    const Scalar tmp21 = p.I_Sc_S(0, 1)*tmp2 + p.I_Sc_S(1, 1)*tmp3 + p.I_Sc_S(1, 2)*p.dcm_MB(2, 1);
-    const Scalar tmp22 = tmp12*(p.dcm_MB(2, 0)*tmp19 + tmp20*tmp5 + tmp21*tmp6) + tmp16*(p.dcm_MB(2, 1)*tmp19 + tmp2*tmp20 + tmp21*tmp3) + tmp17*(p.dcm_MB(2, 2)*tmp19 + tmp0*tmp21 + tmp1*tmp20);
-    const Scalar tmp23 = p.I_Sc_S(0, 2)*tmp1 + p.I_Sc_S(1, 2)*tmp0 + p.I_Sc_S(2, 2)*p.dcm_MB(2, 2);
-    const Scalar tmp24 = p.I_Sc_S(0, 0)*tmp1 + p.I_Sc_S(0, 1)*tmp0 + p.I_Sc_S(0, 2)*p.dcm_MB(2, 2);
-    const Scalar tmp25 = p.I_Sc_S(0, 1)*tmp1 + p.I_Sc_S(1, 1)*tmp0 + p.I_Sc_S(1, 2)*p.dcm_MB(2, 2);
-    const Scalar tmp26 = tmp12*(p.dcm_MB(2, 0)*tmp23 + tmp24*tmp5 + tmp25*tmp6) + tmp16*(p.dcm_MB(2, 1)*tmp23 + tmp2*tmp24 + tmp25*tmp3) + tmp17*(p.dcm_MB(2, 2)*tmp23 + tmp0*tmp25 + tmp1*tmp24);
-    out->kineticEnergy = ((Scalar(1) / Scalar(2)))*p.mass*((tmp10*tmp10) + (tmp11*tmp11) + (tmp8*tmp8)) + ((Scalar(1) / Scalar(2)))*tmp12*tmp18 + ((Scalar(1) / Scalar(2)))*tmp16*tmp22 + ((Scalar(1) / Scalar(2)))*tmp17*tmp26;
+    const Scalar tmp0 = omega_BN_B(0) + p.dcm_MB(2, 0)*qDot(0);
+    const Scalar tmp1 = omega_BN_B(1) + p.dcm_MB(2, 1)*qDot(0);
+    const Scalar tmp2 = omega_BN_B(2) + p.dcm_MB(2, 2)*qDot(0);
+    const Scalar tmp3 = p.dcm_MB(2, 0)*tmp0 + p.dcm_MB(2, 1)*tmp1 + p.dcm_MB(2, 2)*tmp2;
+    const Scalar tmp4 = cos0*p.dcm_MB(0, 0) + p.dcm_MB(1, 0)*sin0;
+    const Scalar tmp5 = cos0*p.dcm_MB(0, 1) + p.dcm_MB(1, 1)*sin0;
+    const Scalar tmp6 = cos0*p.dcm_MB(0, 2) + p.dcm_MB(1, 2)*sin0;
+    const Scalar tmp7 = tmp0*tmp4 + tmp1*tmp5 + tmp2*tmp6;
+    const Scalar tmp8 = cos0*p.dcm_MB(1, 0) - (p.dcm_MB(0, 0)*sin0);
+    const Scalar tmp9 = cos0*p.dcm_MB(1, 1) - (p.dcm_MB(0, 1)*sin0);
+    const Scalar tmp10 = cos0*p.dcm_MB(1, 2) - (p.dcm_MB(0, 2)*sin0);
+    const Scalar tmp11 = tmp0*tmp8 + tmp1*tmp9 + tmp10*tmp2;
+    const Scalar tmp12 = p.I_Sc_S(0, 2)*tmp7 + p.I_Sc_S(1, 2)*tmp11 + p.I_Sc_S(2, 2)*tmp3;
+    const Scalar tmp13 = p.I_Sc_S(0, 0)*tmp7 + p.I_Sc_S(0, 1)*tmp11 + p.I_Sc_S(0, 2)*tmp3;
+    const Scalar tmp14 = p.I_Sc_S(0, 1)*tmp7 + p.I_Sc_S(1, 1)*tmp11 + p.I_Sc_S(1, 2)*tmp3;
+    const Scalar tmp15 = p.dcm_MB(2, 1)*p.r_ScM_S(2) + p.r_MB_B(1) + p.r_ScM_S(0)*tmp5 + p.r_ScM_S(1)*tmp9;
+    const Scalar tmp16 = p.dcm_MB(2, 0)*p.r_ScM_S(2) + p.r_MB_B(0) + p.r_ScM_S(0)*tmp4 + p.r_ScM_S(1)*tmp8;
+    const Scalar tmp17 = omega_BN_B(0)*tmp15 - (omega_BN_B(1)*tmp16) + qDot(0)*(p.r_ScM_S(0)*tmp10 - (p.r_ScM_S(1)*tmp6)) + v_BN_B(2);
+    const Scalar tmp18 = p.dcm_MB(2, 2)*p.r_ScM_S(2) + p.r_MB_B(2) + p.r_ScM_S(0)*tmp6 + p.r_ScM_S(1)*tmp10;
+    const Scalar tmp19 = -(omega_BN_B(0)*tmp18) + omega_BN_B(2)*tmp16 + qDot(0)*(p.r_ScM_S(0)*tmp9 - (p.r_ScM_S(1)*tmp5)) + v_BN_B(1);
+    const Scalar tmp20 = omega_BN_B(1)*tmp18 - (omega_BN_B(2)*tmp15) + qDot(0)*(p.r_ScM_S(0)*tmp8 - (p.r_ScM_S(1)*tmp4)) + v_BN_B(0);
+    out->kineticEnergy = ((Scalar(1) / Scalar(2)))*p.mass*((tmp17*tmp17) + (tmp19*tmp19) + (tmp20*tmp20)) + ((Scalar(1) / Scalar(2)))*tmp11*tmp14 + ((Scalar(1) / Scalar(2)))*tmp12*tmp3 + ((Scalar(1) / Scalar(2)))*tmp13*tmp7;
     out->potentialEnergy = ((Scalar(1) / Scalar(2)))*p.k*(q(0)*q(0));
-    out->linearMomentum_B(0) = p.mass*tmp11;
-    out->linearMomentum_B(1) = p.mass*tmp10;
-    out->linearMomentum_B(2) = p.mass*tmp8;
-    out->angularMomentum_B(0) = p.mass*(-(tmp10*tmp9) + tmp4*tmp8) + tmp18;
-    out->angularMomentum_B(1) = p.mass*(tmp11*tmp9 - (tmp7*tmp8)) + tmp22;
-    out->angularMomentum_B(2) = p.mass*(tmp10*tmp7 - (tmp11*tmp4)) + tmp26;
+    out->linearMomentum_B(0) = p.mass*tmp20;
+    out->linearMomentum_B(1) = p.mass*tmp19;
+    out->linearMomentum_B(2) = p.mass*tmp17;
+    out->angularMomentum_B(0) = p.dcm_MB(2, 0)*tmp12 + p.mass*(tmp15*tmp17 - (tmp18*tmp19)) + tmp13*tmp4 + tmp14*tmp8;
+    out->angularMomentum_B(1) = p.dcm_MB(2, 1)*tmp12 + p.mass*(-(tmp16*tmp17) + tmp18*tmp20) + tmp13*tmp5 + tmp14*tmp9;
+    out->angularMomentum_B(2) = p.dcm_MB(2, 2)*tmp12 + p.mass*(-(tmp15*tmp20) + tmp16*tmp19) + tmp10*tmp14 + tmp13*tmp6;
   }
 
   // The power of the dampers and of the actuators (motors): qDot . Q of each role.
