@@ -46,10 +46,23 @@ def compute_batch(worker_doc_text, runs, threads=1):
     return summarize(c, list(runs), drawn, out, systems)
 
 
+_CONTROL = '\n  "control": '  # how System.to_json() opens its top-level control section
+_DECODER = json.JSONDecoder()
+
+
+def _control_section(text):
+    """{"control": ...} of a System.to_json() text: only that section parsed (the whole document
+    of the default spacecraft took 0.24 ms a run to parse, its control section a hundredth)."""
+    i = text.find(_CONTROL)
+    if i < 0:
+        return json.loads(text)
+    return {"control": _DECODER.raw_decode(text, i + len(_CONTROL))[0]}
+
+
 def _control_values(systems, names):
     """(runs, len(names)): each controller entry as the run's System carries it (its scenario
     JSON): the controller is not in the batch model's parameter rows."""
-    docs = [json.loads(s.to_json()) for s in systems]
+    docs = [_control_section(s.to_json()) for s in systems]
     values = np.empty((len(systems), len(names)))
     for i, doc in enumerate(docs):
         for k, n in enumerate(names):
@@ -61,13 +74,16 @@ def _control_values(systems, names):
 
 
 def _max_abs(states, coords):
-    """(runs, len(coords)): the largest |value| of each listed state entry over the outputs. Run by
-    run: numpy's fancy index on the last axis of the whole (runs, outputs, states) array took 30 ms
-    of a 64-run batch, one run's 0.07 ms."""
+    """(runs, len(coords)): the largest |value| of each listed state entry over the outputs, as
+    |max(max x, -min x)| of each run's (outputs, states) block: two reductions over contiguous
+    rows and no temporary the size of a run's history. (A fancy index of the listed columns took
+    0.07 ms a run, and 0.8 ms in a Dask worker, whose allocator hands every temporary over 128 KiB
+    back to the system: MALLOC_TRIM_THRESHOLD_.) A run with a non-finite state is failed, and its
+    value replaced by NaN, whichever of nanmax and max saw it."""
     result = np.zeros((states.shape[0], len(coords)))
     if coords:
         for i in range(states.shape[0]):
-            result[i] = np.nanmax(np.abs(states[i][:, coords]), axis=0)
+            result[i] = np.abs(np.maximum(states[i].max(axis=0)[coords], -states[i].min(axis=0)[coords]))
     return result
 
 
@@ -319,14 +335,26 @@ _QUIET_CLUSTER = {"distributed.admin.tick.interval": "1s", "distributed.admin.sy
                   "distributed.scheduler.work-stealing-interval": "1s"}
 
 
+def _cluster_config():
+    """_QUIET_CLUSTER, and the nannies' environment for their workers without the
+    MALLOC_TRIM_THRESHOLD_ that Dask sets there: with it glibc gives back to the system every
+    block over 64 KiB that is freed at the top of the heap and never raises its mmap threshold, so
+    each of NumPy's reductions over a run's history (its buffers) cost a page-faulting allocation:
+    a 64-run batch's summaries took 3 times as long, their largest part 20 times (docs/benchmarks.md)."""
+    import dask
+    env = dask.config.get("distributed.nanny.pre-spawn-environ", default={}) or {}
+    env = {k: v for k, v in env.items() if k != "MALLOC_TRIM_THRESHOLD_"}
+    return {**_QUIET_CLUSTER, "distributed.nanny.pre-spawn-environ": env}
+
+
 def local_cluster(workers):
     """A LocalCluster of `workers` processes, one thread each, every socket on 127.0.0.1: Dask
     2022.12 binds the scheduler's HTTP server (even with the dashboard off) and each worker's to
-    every interface unless given an address. Its monitoring callbacks are slowed (_QUIET_CLUSTER);
-    a scheduler the user gives keeps its own settings."""
+    every interface unless given an address. Its monitoring callbacks are slowed and its workers
+    keep glibc's own trimming (_cluster_config); a scheduler the user gives keeps its own settings."""
     import dask
     from distributed import LocalCluster
-    with dask.config.set(_QUIET_CLUSTER):  # read when the scheduler, nannies and workers start
+    with dask.config.set(_cluster_config()):  # read when the scheduler, nannies and workers start
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                             dashboard_address=None,
                             scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
