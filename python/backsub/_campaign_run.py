@@ -115,7 +115,9 @@ def summarize(c, runs, drawn, out, systems):
     coords = [out["state_names"].index(n) for n in coord_names]
     dn = _core.diagnostic_names()
     energy = diags[:, :, dn.index("total_energy")]
-    h = diags[:, :, [dn.index(f"H_N_{j}") for j in range(3)]]
+    # |H_N(t) - H_N(0)| as np.linalg.norm(axis=2) sums it, ((x0^2 + x1^2) + x2^2), from the three
+    # columns as they lie (a fancy index copied the batch's (runs, outputs, 3) first).
+    dh = [diags[:, :, k] - diags[:, :1, k] for k in (dn.index(f"H_N_{j}") for j in range(3))]
     with np.errstate(invalid="ignore"):
         result = {
             "run": np.asarray(runs, np.int64),
@@ -126,7 +128,7 @@ def summarize(c, runs, drawn, out, systems):
             "final_state": out["final_states"],
             "max_abs_coordinate": _max_abs(states, coords),
             "energy_drift": np.nanmax(np.abs(energy - energy[:, :1]), axis=1),
-            "momentum_drift": np.nanmax(np.linalg.norm(h - h[:, :1, :], axis=2), axis=1),
+            "momentum_drift": np.nanmax(np.sqrt((dh[0] * dh[0] + dh[1] * dh[1]) + dh[2] * dh[2]), axis=1),
             "failed_step": out["failed_step"],
         }
     # A failed run's summaries are unknown, not the maxima of the outputs before it failed.
