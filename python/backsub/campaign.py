@@ -25,6 +25,10 @@ _KEYS = {"scenario", "runs", "seed", "dispersions", "overrides", "on_invalid", "
 # that identifies a results folder, so that fixing a plot name keeps every run.
 _PRESENTATION = ("plots", "allow_failures")
 _MAX_REDRAWS = 100
+# Runs per task without a batch_size: 64, or for a campaign of more than 32 batches of 64 a 32nd
+# of its runs, up to 256 (docs/campaign-format.md): each task costs the command a piece to write
+# and read back and the cluster its messages, about 70 ms of CPU whatever its size.
+DEFAULT_BATCH, MAX_DEFAULT_BATCH, DEFAULT_TASKS = 64, 256, 32
 # A run index is an int64 in the results; far beyond any campaign that can finish.
 MAX_RUNS = 10**9
 
@@ -185,7 +189,7 @@ class Campaign:
         if self.runs > MAX_RUNS:
             raise InputError(f"{source}: runs: must be at most {MAX_RUNS}, is {self.runs}")
         self.seed = self._int("seed", 0, default=0)
-        self.batch_size = self._int("batch_size", 1, default=64)
+        self.batch_size = self._int("batch_size", 1) if "batch_size" in doc else default_batch_size(base, self.runs)
         self.on_invalid = doc.get("on_invalid", "error")
         if self.on_invalid not in ("error", "redraw"):
             raise InputError(f"{source}: on_invalid: must be \"error\" or \"redraw\", is {self.on_invalid!r}")
@@ -325,6 +329,21 @@ def read_json(path):
         return json.loads(text)
     except json.JSONDecodeError as e:  # what the loader reads as a non-finite number ("01e999")
         raise InputError(f"{path}: invalid JSON: {e}") from None
+
+
+def default_batch_size(base, runs):
+    """The batch size of a campaign file without batch_size: DEFAULT_BATCH, or runs / DEFAULT_TASKS
+    rounded up when larger, at most MAX_DEFAULT_BATCH, and halved (not below DEFAULT_BATCH) while
+    one batch's histories would exceed the memory limit (check_batch_memory). The results are the
+    same bits whatever the batch size (docs/campaign-format.md, Reproducibility)."""
+    b = min(MAX_DEFAULT_BATCH, max(DEFAULT_BATCH, -(-runs // DEFAULT_TASKS)))
+    while b > DEFAULT_BATCH:
+        try:
+            _core.check_batch_memory(base, b, histories=True)
+            return b
+        except InputError:
+            b = max(DEFAULT_BATCH, b // 2)
+    return b
 
 
 def coordinate_paths(state_paths):
