@@ -247,3 +247,22 @@ def test_campaign_run_in_python_equals_the_command(tmp_path):
     ds = backsub.campaign.run(path, tmp_path / "py", workers=0)
     assert_same(ds, xr.load_dataset(tmp_path / "cli" / "results.nc"))
     assert_same(backsub.campaign.run(doc, tmp_path / "py-dict", workers=0), ds)
+
+
+def test_the_default_batch_size_grows_with_the_runs_within_memory(monkeypatch):
+    base = {"scenario": DEFAULT, "seed": 1}
+    sizes = {r: Campaign(dict(base, runs=r)).batch_size for r in (1, 2048, 2049, 10000, 100000)}
+    assert sizes == {1: 64, 2048: 64, 2049: 65, 10000: 256, 100000: 256}
+    assert Campaign(dict(base, runs=10000, batch_size=8)).batch_size == 8  # the file's own wins
+    # A memory limit that a batch of 256 exceeds and one of 128 does not: the default is halved.
+    import backsub.campaign as campaign
+
+    real = campaign._core.check_batch_memory
+
+    def limited(system, instances, histories=True):
+        if instances > 128:
+            raise InputError(f"runs: a batch of {instances} would not fit")
+        return real(system, instances, histories=histories)
+
+    monkeypatch.setattr(campaign._core, "check_batch_memory", limited)
+    assert Campaign(dict(base, runs=10000)).batch_size == 128

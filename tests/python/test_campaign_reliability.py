@@ -226,3 +226,19 @@ def test_a_full_disk_is_one_line_and_the_campaign_resumes(tmp_path, finished):
         assert_same(xr.load_dataset(disk / "out" / "results.nc"), expected)
     finally:
         subprocess.run(["umount", str(disk)], check=False)
+
+
+def test_the_campaigns_own_workers_keep_glibcs_trimming(monkeypatch):
+    # Dask's nannies give their workers MALLOC_TRIM_THRESHOLD_=65536, with which a batch's
+    # summaries took 3 times as long (docs/benchmarks.md): the campaign's LocalCluster leaves it
+    # out and keeps the rest of Dask's list (one BLAS thread).
+    from distributed import Client
+    from backsub._campaign_run import local_cluster
+    monkeypatch.delenv("MALLOC_TRIM_THRESHOLD_", raising=False)
+    cluster = local_cluster(1)
+    try:
+        with Client(cluster) as client:
+            env = client.run(lambda: {k: os.environ.get(k) for k in ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS")})
+    finally:
+        cluster.close()
+    assert list(env.values()) == [{"MALLOC_TRIM_THRESHOLD_": None, "OMP_NUM_THREADS": "1"}]
