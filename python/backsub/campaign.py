@@ -27,7 +27,7 @@ _PRESENTATION = ("plots", "allow_failures")
 _MAX_REDRAWS = 100
 # Runs per task without a batch_size: 64, or for a campaign of more than 32 batches of 64 a 32nd
 # of its runs, up to 256 (docs/campaign-format.md): each task costs the command a piece to write
-# and read back and the cluster its messages, about 70 ms of CPU whatever its size.
+# and read back and the manifest, about 50 ms of CPU whatever its size (docs/benchmarks.md).
 DEFAULT_BATCH, MAX_DEFAULT_BATCH, DEFAULT_TASKS = 64, 256, 32
 # A run index is an int64 in the results; far beyond any campaign that can finish.
 MAX_RUNS = 10**9
