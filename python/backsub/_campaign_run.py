@@ -52,7 +52,7 @@ _DECODER = json.JSONDecoder()
 
 def _control_section(text):
     """{"control": ...} of a System.to_json() text: only that section parsed (the whole document
-    of the default spacecraft took 0.24 ms a run to parse, its control section a hundredth)."""
+    of the default spacecraft took 0.08 ms a run to parse, its control section 0.003 ms)."""
     i = text.find(_CONTROL)
     if i < 0:
         return json.loads(text)
@@ -76,10 +76,9 @@ def _control_values(systems, names):
 def _max_abs(states, coords):
     """(runs, len(coords)): the largest |value| of each listed state entry over the outputs, as
     |max(max x, -min x)| of each run's (outputs, states) block: two reductions over contiguous
-    rows and no temporary the size of a run's history. (A fancy index of the listed columns took
-    0.07 ms a run, and 0.8 ms in a Dask worker, whose allocator hands every temporary over 128 KiB
-    back to the system: MALLOC_TRIM_THRESHOLD_.) A run with a non-finite state is failed, and its
-    value replaced by NaN, whichever of nanmax and max saw it."""
+    rows, no copy of the listed columns (3.1 -> 2.5 ms a 64-run batch; in a worker with Dask's
+    MALLOC_TRIM_THRESHOLD_ either took 55-90 ms, see local_cluster). A run with a non-finite
+    state is failed, and its value replaced by NaN, whichever of nanmax and max saw it."""
     result = np.zeros((states.shape[0], len(coords)))
     if coords:
         for i in range(states.shape[0]):
