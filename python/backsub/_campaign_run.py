@@ -46,10 +46,23 @@ def compute_batch(worker_doc_text, runs, threads=1):
     return summarize(c, list(runs), drawn, out, systems)
 
 
+_CONTROL = '\n  "control": '  # how System.to_json() opens its top-level control section
+_DECODER = json.JSONDecoder()
+
+
+def _control_section(text):
+    """{"control": ...} of a System.to_json() text: only that section parsed (the whole document
+    of the default spacecraft took 0.08 ms a run to parse, its control section 0.003 ms)."""
+    i = text.find(_CONTROL)
+    if i < 0:
+        return json.loads(text)
+    return {"control": _DECODER.raw_decode(text, i + len(_CONTROL))[0]}
+
+
 def _control_values(systems, names):
     """(runs, len(names)): each controller entry as the run's System carries it (its scenario
     JSON): the controller is not in the batch model's parameter rows."""
-    docs = [json.loads(s.to_json()) for s in systems]
+    docs = [_control_section(s.to_json()) for s in systems]
     values = np.empty((len(systems), len(names)))
     for i, doc in enumerate(docs):
         for k, n in enumerate(names):
@@ -61,13 +74,15 @@ def _control_values(systems, names):
 
 
 def _max_abs(states, coords):
-    """(runs, len(coords)): the largest |value| of each listed state entry over the outputs. Run by
-    run: numpy's fancy index on the last axis of the whole (runs, outputs, states) array took 30 ms
-    of a 64-run batch, one run's 0.07 ms."""
+    """(runs, len(coords)): the largest |value| of each listed state entry over the outputs, as
+    |max(max x, -min x)| of each run's (outputs, states) block: two reductions over contiguous
+    rows, no copy of the listed columns (3.1 -> 2.5 ms a 64-run batch; in a worker with Dask's
+    MALLOC_TRIM_THRESHOLD_ either took 55-90 ms, see local_cluster). A run with a non-finite
+    state is failed, and its value replaced by NaN, whichever of nanmax and max saw it."""
     result = np.zeros((states.shape[0], len(coords)))
     if coords:
         for i in range(states.shape[0]):
-            result[i] = np.nanmax(np.abs(states[i][:, coords]), axis=0)
+            result[i] = np.abs(np.maximum(states[i].max(axis=0)[coords], -states[i].min(axis=0)[coords]))
     return result
 
 
@@ -99,7 +114,9 @@ def summarize(c, runs, drawn, out, systems):
     coords = [out["state_names"].index(n) for n in coord_names]
     dn = _core.diagnostic_names()
     energy = diags[:, :, dn.index("total_energy")]
-    h = diags[:, :, [dn.index(f"H_N_{j}") for j in range(3)]]
+    # |H_N(t) - H_N(0)| as np.linalg.norm(axis=2) sums it, ((x0^2 + x1^2) + x2^2), from the three
+    # columns as they lie (a fancy index copied the batch's (runs, outputs, 3) first).
+    dh = [diags[:, :, k] - diags[:, :1, k] for k in (dn.index(f"H_N_{j}") for j in range(3))]
     with np.errstate(invalid="ignore"):
         result = {
             "run": np.asarray(runs, np.int64),
@@ -110,7 +127,7 @@ def summarize(c, runs, drawn, out, systems):
             "final_state": out["final_states"],
             "max_abs_coordinate": _max_abs(states, coords),
             "energy_drift": np.nanmax(np.abs(energy - energy[:, :1]), axis=1),
-            "momentum_drift": np.nanmax(np.linalg.norm(h - h[:, :1, :], axis=2), axis=1),
+            "momentum_drift": np.nanmax(np.sqrt((dh[0] * dh[0] + dh[1] * dh[1]) + dh[2] * dh[2]), axis=1),
             "failed_step": out["failed_step"],
         }
     # A failed run's summaries are unknown, not the maxima of the outputs before it failed.
@@ -319,14 +336,26 @@ _QUIET_CLUSTER = {"distributed.admin.tick.interval": "1s", "distributed.admin.sy
                   "distributed.scheduler.work-stealing-interval": "1s"}
 
 
+def _cluster_config():
+    """_QUIET_CLUSTER, and the nannies' environment for their workers without the
+    MALLOC_TRIM_THRESHOLD_ that Dask sets there: with it glibc gives back to the system every
+    block over 64 KiB that is freed at the top of the heap and never raises its mmap threshold, so
+    each of NumPy's reductions over a run's history (its buffers) cost a page-faulting allocation:
+    a 64-run batch's summaries took 3 times as long, their largest part 20 times (docs/benchmarks.md)."""
+    import dask
+    env = dask.config.get("distributed.nanny.pre-spawn-environ", default={}) or {}
+    env = {k: v for k, v in env.items() if k != "MALLOC_TRIM_THRESHOLD_"}
+    return {**_QUIET_CLUSTER, "distributed.nanny.pre-spawn-environ": env}
+
+
 def local_cluster(workers):
     """A LocalCluster of `workers` processes, one thread each, every socket on 127.0.0.1: Dask
     2022.12 binds the scheduler's HTTP server (even with the dashboard off) and each worker's to
-    every interface unless given an address. Its monitoring callbacks are slowed (_QUIET_CLUSTER);
-    a scheduler the user gives keeps its own settings."""
+    every interface unless given an address. Its monitoring callbacks are slowed and its workers
+    keep glibc's own trimming (_cluster_config); a scheduler the user gives keeps its own settings."""
     import dask
     from distributed import LocalCluster
-    with dask.config.set(_QUIET_CLUSTER):  # read when the scheduler, nannies and workers start
+    with dask.config.set(_cluster_config()):  # read when the scheduler, nannies and workers start
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                             dashboard_address=None,
                             scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
