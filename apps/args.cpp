@@ -104,7 +104,7 @@ void checkView(const Options& o, const std::set<std::string>&) {
 const CommandSpec kCommands[] = {
     {"simulate", false, {"--out", "--final", "--method", "--json", "--simd"}, nullptr, runSimulate,
      R"(  simulate [SCENARIO.json] [--out FILE.csv] [--final FILE.json] [--method M] [--json]
-        [--simd scalar|sse2|avx2]
+        [--simd scalar|sse2|avx2|avx512]
       Integrates the scenario (without a file: the built-in default, scenarios/default.json)
       and prints a summary: steps, wall time, final state, energy and momentum drift.
       --out FILE.csv     time history: t, hub states, effector states, energy and momentum
@@ -115,7 +115,7 @@ const CommandSpec kCommands[] = {
 )"},
     // derivatives' output is JSON anyway; --json is accepted.
     {"derivatives", true, {"--method", "--json", "--simd"}, nullptr, runDerivatives,
-     R"(  derivatives SCENARIO.json [--method M] [--simd scalar|sse2|avx2]
+     R"(  derivatives SCENARIO.json [--method M] [--simd scalar|sse2|avx2|avx512]
       The state derivative at the initial state, as one JSON object (17 significant digits).
       --simd NAME        as for simulate
 )"},
@@ -133,7 +133,7 @@ const CommandSpec kCommands[] = {
 )"},
     {"batch", true, {"--out", "--overrides", "--count", "--seed", "--threads", "--simd"}, checkBatch, runBatch,
      R"(  batch SCENARIO.json (--overrides FILE.json | --count N [--seed S]) --out FILE.nc
-        [--threads T] [--simd sse2|avx2]
+        [--threads T] [--simd sse2|avx2|avx512]
       Runs many instances of the scenario's spacecraft together (SIMD lanes and threads, RK4)
       and writes every instance's states and diagnostics to one NetCDF-4 file.
       --overrides FILE   {"instances": [{"hub.mass": 760, "hinged_rigid_bodies[0].k": 20}, ...]}

@@ -54,6 +54,11 @@ function(backsub_simd_kernel arch flags)
 endfunction()
 backsub_simd_kernel(sse2 -msse2)
 backsub_simd_kernel(avx2 -mavx2)
+# AVX-512's batch rollout (its effector lanes are AVX2's: simd.cpp). Eigen refuses -mavx512f
+# without -mfma; with -ffp-contract=off nothing is fused (xsimd's avx512 has no fma of its own).
+# GCC 12 warns falsely inside its own avx512fintrin.h (the _mm512_undefined_* values, used
+# uninitialized on purpose, reach our code inlined); clang has no -Wmaybe-uninitialized.
+backsub_simd_kernel(avx512 "-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx2;-mfma;$<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized>;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 # AVX2's effector lanes (simd.cpp joins them to the batch rollout of kernel_avx2.cpp).
 backsub_simd_kernel(avx2_fma "-mavx2;-mfma" OBJECT_ONLY CONTRACT)
 target_link_libraries(backsub PRIVATE Threads::Threads)

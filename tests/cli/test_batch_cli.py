@@ -102,7 +102,7 @@ def test_dispersions_are_reproducible_and_instance_0_is_nominal(tmp_path, short_
 @pytest.mark.parametrize("args, overrides, message", [
     ([], None, "batch: give either --overrides FILE.json or --count N"),
     (["--count", "0"], None, "--count: must be a whole number from 1"),
-    (["--count", "3", "--simd", "neon"], None, "--simd: must be sse2 or avx2"),
+    (["--count", "3", "--simd", "neon"], None, "--simd: must be sse2, avx2 or avx512, is 'neon'"),
     (["--overrides", "@O@"], {"instances": [{}, {"hub.mass": -1}]}, "@O@: instances[1]: hub.mass: must be > 0"),
     (["--overrides", "@O@"], {"instances": [{"hub.nope": 1}]}, "@O@: instances[0]: hub.nope: unknown field"),
     (["--overrides", "@O@"], {"instances": [{"hinged_rigid_bodies[99].k": 1}]},

@@ -423,8 +423,8 @@ std::vector<UsageCase> usageCases() {
        "--method given twice"},
       {"JsonTwice", {"simulate", "@GOOD@", "--json", "--json"}, "--json given twice"},
       {"BadSimd", {"simulate", "@GOOD@", "--simd", "neon", "--out", "@DIR@/out.csv"},
-       "--simd: must be scalar, sse2 or avx2, is 'neon'"},
-      {"BadSimdDerivatives", {"derivatives", "@GOOD@", "--simd", "avx"}, "--simd: must be scalar, sse2 or avx2"},
+       "--simd: must be scalar, sse2, avx2 or avx512, is 'neon'"},
+      {"BadSimdDerivatives", {"derivatives", "@GOOD@", "--simd", "avx"}, "--simd: must be scalar, sse2, avx2 or avx512"},
       {"ValidateTakesNoSimd", {"validate", "@GOOD@", "--simd", "sse2"}, "unknown option '--simd'"},
   };
 }

@@ -271,7 +271,7 @@ TEST(Derivatives, SimdOptionAndVariableChooseThePath) {
   const RunResult forced = runBacksub({"derivatives", dir.file("s.json"), "--simd", "scalar"});
   unsetenv("BACKSUB_SIMD");
   EXPECT_EQ(bad.exitCode, 2) << bad.err;
-  EXPECT_NE(bad.err.find("BACKSUB_SIMD: must be scalar, sse2 or avx2, is 'neon'"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("BACKSUB_SIMD: must be scalar, sse2, avx2 or avx512, is 'neon'"), std::string::npos) << bad.err;
   expectSuccess(forced);
   EXPECT_EQ(forced.out, scalar.out);
 }

@@ -141,16 +141,35 @@ def test_backsub_simd_is_read_at_each_call_and_a_bad_value_names_the_variable(mo
     sc = backsub.load([p for p in SCENARIOS if p.endswith("one_panel.json")][0])
     monkeypatch.setenv("BACKSUB_SIMD", "neon")
     for call in (sc.derivatives, lambda: sc.simulate(duration=0.1)):
-        with pytest.raises(backsub.InputError, match=r"^BACKSUB_SIMD: must be scalar, sse2 or avx2, is 'neon'$"):
+        with pytest.raises(backsub.InputError, match=r"^BACKSUB_SIMD: must be scalar, sse2, avx2 or avx512, is 'neon'$"):
             call()
     assert _core.batch_rollout([sc._system], simd="sse2", histories=False)["simd"] == "sse2"
     monkeypatch.setenv("BACKSUB_SIMD", "scalar")  # the derivative path has a scalar one, the batch none
     assert np.all(np.isfinite(sc.derivatives()))
-    with pytest.raises(backsub.InputError, match=r"^BACKSUB_SIMD: must be sse2 or avx2, is 'scalar'$"):
+    with pytest.raises(backsub.InputError, match=r"^BACKSUB_SIMD: must be sse2, avx2 or avx512, is 'scalar'$"):
         _core.batch_rollout([sc._system])
+
+
+# The instruction sets each batch target needs, as Linux lists them (it drops a flag whose
+# registers the kernel does not save).
+CPU_FLAGS = {"sse2": ["sse2"], "avx2": ["avx2"],
+             "avx512": ["avx512f", "avx512cd", "avx512dq", "avx512bw", "avx2", "fma"]}
+
+
+@pytest.mark.parametrize("target", sorted(CPU_FLAGS))
+def test_backsub_simd_and_simd_choose_the_batch_target(monkeypatch, target):
+    """Every batch target is taken by name from BACKSUB_SIMD and from simd=, or refused naming the
+    CPU on one that lacks it."""
+    from backsub import _core
+    sc = backsub.load([p for p in SCENARIOS if p.endswith("one_panel.json")][0])
     with open("/proc/cpuinfo") as f:
-        avx2 = " avx2" in f.read()
-    for target in ("sse2", "avx2") if avx2 else ("sse2",):
-        monkeypatch.setenv("BACKSUB_SIMD", target)
-        assert _core.batch_rollout([sc._system], histories=False)["simd"] == target
+        flags = set(next(line for line in f if line.startswith("flags")).split(":", 1)[1].split())
+    if not set(CPU_FLAGS[target]) <= flags:
+        with pytest.raises(backsub.InputError, match=f"^simd: this CPU does not support {target}$"):
+            _core.batch_rollout([sc._system], simd=target, histories=False)
+        pytest.skip(f"this CPU does not run {target}")
+    monkeypatch.setenv("BACKSUB_SIMD", target)
+    assert _core.batch_rollout([sc._system], histories=False)["simd"] == target
+    monkeypatch.delenv("BACKSUB_SIMD")
+    assert _core.batch_rollout([sc._system], simd=target, histories=False)["simd"] == target
 

@@ -134,24 +134,40 @@ TEST(Batch, OutputTimesAreThoseOfIntegrate) {
   EXPECT_EQ(batchShape(b, s).outputs, expected.size());
 }
 
-// SSE2 (2 lanes) and AVX2 (4 lanes) do the same operations per lane, without FMA contraction.
-TEST(Batch, EverySimdTargetAndThreadCountGivesTheSameBits) {
-  if (!cpuSupports(SimdTarget::kAvx2)) GTEST_SKIP() << "this CPU has no AVX2";
-  const BatchModel batch = dispersed(7, countsOfEach(1));
+// Every target with kernels (SSE2 2 lanes, AVX2 4, AVX-512 8) does the same operations per lane,
+// without FMA contraction: each gives SSE2's bits on one thread and on three. 19 instances are
+// 10, 5 and 3 lane groups, the last one partial on every target. A target this CPU lacks is
+// reported as skipped (CI machines may have no AVX-512).
+std::vector<SimdTarget> kernelTargets() {
+  std::vector<SimdTarget> t;
+  for (const SimdTarget target : simdTargets()) {
+    if (hasSimdKernels(target)) t.push_back(target);
+  }
+  return t;
+}
+class BatchBits : public ::testing::TestWithParam<SimdTarget> {};
+INSTANTIATE_TEST_SUITE_P(, BatchBits, ::testing::ValuesIn(kernelTargets()),
+                         [](const auto& info) { return std::string(simdTargetName(info.param)); });
+
+TEST_P(BatchBits, EveryTargetAndThreadCountGivesSse2sBits) {
+  const SimdTarget target = GetParam();
+  if (!cpuSupports(target)) GTEST_SKIP() << "this CPU does not run " << simdTargetName(target);
+  static const BatchModel batch = dispersed(19, countsOfEach(1));
   BatchSettings s = settings100s();
   s.simulation.duration = 5.0;
   s.simulation.outputEvery = 50;
   s.threads = 1;
   s.simd = SimdTarget::kSse2;
-  const BatchRun sse2 = rollout(batch, s);
-  s.simd = SimdTarget::kAvx2;
-  const BatchRun avx2 = rollout(batch, s);
+  static const BatchRun sse2 = rollout(batch, s);
+  s.simd = target;
+  const BatchRun one = rollout(batch, s);
   s.threads = 3;
   const BatchRun threaded = rollout(batch, s);
   EXPECT_EQ(sse2.stats.simd, SimdTarget::kSse2);
-  EXPECT_EQ(avx2.stats.simd, SimdTarget::kAvx2);
-  EXPECT_EQ(threaded.stats.threads, 2u);  // 7 instances are 2 groups of 4 lanes
-  for (const BatchRun* r : {&avx2, &threaded}) {
+  EXPECT_EQ(one.stats.simd, target);
+  EXPECT_EQ(threaded.stats.simd, target);
+  EXPECT_EQ(threaded.stats.threads, 3u);  // at least 3 lane groups on every target
+  for (const BatchRun* r : {&one, &threaded}) {
     EXPECT_TRUE(sameBits(sse2.states, r->states));
     EXPECT_TRUE(sameBits(sse2.diagnostics, r->diagnostics));
     EXPECT_TRUE(sameBits(sse2.finals, r->finals));

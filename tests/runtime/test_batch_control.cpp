@@ -14,6 +14,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "random_system.h"
@@ -181,21 +182,47 @@ TEST(BatchControl, MixedClosedLoopInstancesMatchSingleClosedLoopRuns) {
   EXPECT_GE(saturatedInstances, 2);  // the cases meant to saturate do
 }
 
-TEST(BatchControl, EverySimdTargetAndThreadCountGivesTheSameBits) {
-  if (!cpuSupports(SimdTarget::kAvx2)) GTEST_SKIP() << "this CPU has no AVX2";
-  const BatchModel batch = batchOf(mixedInstances());
+// Every target with kernels gives SSE2's bits, on one thread and on two (docs/batch.md): the
+// mixed instances three times, each copy with its own initial rates, 21 instances in 11, 6 and
+// 3 lane groups. A target this CPU lacks is reported as skipped.
+std::vector<SimdTarget> kernelTargets() {
+  std::vector<SimdTarget> t;
+  for (const SimdTarget target : simdTargets()) {
+    if (hasSimdKernels(target)) t.push_back(target);
+  }
+  return t;
+}
+class BatchControlBits : public ::testing::TestWithParam<SimdTarget> {};
+INSTANTIATE_TEST_SUITE_P(, BatchControlBits, ::testing::ValuesIn(kernelTargets()),
+                         [](const auto& info) { return std::string(simdTargetName(info.param)); });
+
+TEST_P(BatchControlBits, EveryTargetAndThreadCountGivesSse2sBits) {
+  const SimdTarget target = GetParam();
+  if (!cpuSupports(target)) GTEST_SKIP() << "this CPU does not run " << simdTargetName(target);
+  static const BatchModel batch = [] {
+    std::vector<Instance> instances;
+    for (int copy = 0; copy < 3; ++copy) {
+      for (Instance i : mixedInstances()) {
+        i.x0.segment<3>(StateLayout::kRate) *= 1.0 + 0.25 * copy;
+        instances.push_back(std::move(i));
+      }
+    }
+    return batchOf(instances);
+  }();
   BatchSettings s = settings(5.0);
   s.threads = 1;
   s.simd = SimdTarget::kSse2;
-  const BatchResult sse2 = rollout(batch, s);
-  s.simd = SimdTarget::kAvx2;
-  const BatchResult avx2 = rollout(batch, s);
+  static const BatchResult sse2 = rollout(batch, s);
+  s.simd = target;
+  const BatchResult one = rollout(batch, s);
   s.threads = 2;
   const BatchResult threaded = rollout(batch, s);
+  EXPECT_EQ(one.stats.simd, target);
+  EXPECT_EQ(threaded.stats.threads, 2u);
   const auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
   };
-  for (const BatchResult* r : {&avx2, &threaded}) {
+  for (const BatchResult* r : {&one, &threaded}) {
     EXPECT_TRUE(same(sse2.states, r->states));
     EXPECT_TRUE(same(sse2.inputs, r->inputs));
     EXPECT_TRUE(same(sse2.finals, r->finals));

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <stdexcept>
@@ -99,13 +100,13 @@ TEST(EffectorLanesSelection, TheVariablesValueIsParsedNamingIt) {
     simdTargetFromVariable("neon");
     ADD_FAILURE() << "BACKSUB_SIMD=neon was accepted";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "BACKSUB_SIMD: must be scalar, sse2 or avx2, is 'neon'");
+    EXPECT_EQ(std::string(e.what()), "BACKSUB_SIMD: must be scalar, sse2, avx2 or avx512, is 'neon'");
   }
   try {
     simdTargetFromVariable("scalar", /*kernelsOnly=*/true);
     ADD_FAILURE() << "scalar was accepted where kernels are needed";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "BACKSUB_SIMD: must be sse2 or avx2, is 'scalar'");
+    EXPECT_EQ(std::string(e.what()), "BACKSUB_SIMD: must be sse2, avx2 or avx512, is 'scalar'");
   }
 }
 
@@ -139,7 +140,10 @@ TEST(SimdTargets, EveryTargetIsWhole) {
     EXPECT_NE(k.effectorLaneAccelerations, nullptr) << name;
     EXPECT_NE(k.laneSinCos, nullptr) << name;
     EXPECT_EQ(k.lanes, simdLanes(t)) << name;
-    EXPECT_EQ(detail::kLaneGroup % static_cast<std::size_t>(k.lanes), 0u) << name << ": a lane group holds whole registers";
+    EXPECT_GT(k.effectorLanes, 0) << name;
+    EXPECT_LE(k.effectorLanes, k.lanes) << name;
+    EXPECT_EQ(detail::kLaneGroup % static_cast<std::size_t>(k.effectorLanes), 0u)
+        << name << ": a lane group holds whole registers";
   }
   try {
     detail::kernelsFor(SimdTarget::kScalar);
@@ -150,6 +154,47 @@ TEST(SimdTargets, EveryTargetIsWhole) {
   // An enumerator without a row in the table is refused, not run as another target.
   EXPECT_THROW(simdTargetName(static_cast<SimdTarget>(simdTargets().size())), std::logic_error);
   EXPECT_THROW(cpuSupports(static_cast<SimdTarget>(simdTargets().size())), std::logic_error);
+}
+
+// AVX-512's row is its own batch rollout (8 lanes) and AVX2's effector lanes, whichever those are
+// on this CPU: a single spacecraft's results on an AVX-512 CPU are AVX2's, bit for bit.
+TEST(SimdTargets, Avx512RunsAvx2sEffectorLanes) {
+  EXPECT_EQ(simdLanes(SimdTarget::kAvx512), 8);
+  const detail::SimdKernels& avx512 = detail::kernelsFor(SimdTarget::kAvx512);
+  const detail::SimdKernels& avx2 = detail::kernelsFor(SimdTarget::kAvx2);
+  EXPECT_NE(avx512.runBatchGroups, avx2.runBatchGroups);
+  EXPECT_EQ(avx512.effectorLanes, avx2.effectorLanes);
+  EXPECT_EQ(avx512.effectorLaneSums, avx2.effectorLaneSums);
+  EXPECT_EQ(avx512.effectorLaneAccelerations, avx2.effectorLaneAccelerations);
+  EXPECT_EQ(avx512.laneSinCos, avx2.laneSinCos);
+  skipUnlessSupported(SimdTarget::kAvx512);
+  Rng rng(5);
+  const Model sc = randomSpacecraft(rng, countsOfEach(5));
+  const Eigen::VectorXd x = randomState(sc, rng);
+  Eigen::VectorXd onAvx2, onAvx512;
+  Evaluator(sc, Method::kBackSubstitution, SimdTarget::kAvx2).derivatives(x, &onAvx2);
+  Evaluator(sc, Method::kBackSubstitution, SimdTarget::kAvx512).derivatives(x, &onAvx512);
+  ASSERT_EQ(onAvx2.size(), onAvx512.size());
+  EXPECT_EQ(std::memcmp(onAvx2.data(), onAvx512.data(), sizeof(double) * static_cast<std::size_t>(onAvx2.size())), 0);
+}
+
+// The CPU checks: a target needs every instruction set its kernels are compiled with (AVX-512's
+// object also -mavx2 -mfma), so a CPU that runs a target runs the narrower ones.
+TEST(SimdTargets, CpuChecksAreNested) {
+  for (std::size_t i = 1; i < simdTargets().size(); ++i) {
+    if (cpuSupports(simdTargets()[i])) {
+      EXPECT_TRUE(cpuSupports(simdTargets()[i - 1])) << simdTargetName(simdTargets()[i]);
+    }
+  }
+  if (cpuSupports(SimdTarget::kAvx512)) {
+    // (__builtin_cpu_supports takes a literal only.)
+    EXPECT_NE(__builtin_cpu_supports("avx512f"), 0);
+    EXPECT_NE(__builtin_cpu_supports("avx512cd"), 0);
+    EXPECT_NE(__builtin_cpu_supports("avx512dq"), 0);
+    EXPECT_NE(__builtin_cpu_supports("avx512bw"), 0);
+    EXPECT_NE(__builtin_cpu_supports("avx2"), 0);
+    EXPECT_NE(__builtin_cpu_supports("fma"), 0);
+  }
 }
 
 // Every target is usable through the public API: the derivative path and the batch rollout take

@@ -95,8 +95,9 @@ void accelerations(const ModelTpl<Scalar>& model, WorkspaceTpl<Scalar>& ws, cons
   accelerations(model, ws, x, model.inputDefaults());
 }
 
-// The same with each type's effectors evaluated simdLanes(target) at a time by the SIMD kernels
-// (docs/simd-dispatch.md); kScalar is the template above. Equal to it to rounding, not bit for
+// The same with each type's effectors evaluated a register's width at a time by the target's SIMD
+// kernels (2 with SSE2, 4 with AVX2 and with AVX-512, which runs AVX2's: docs/simd-dispatch.md);
+// kScalar is the template above. Equal to it to rounding, not bit for
 // bit (the effectors' terms are summed in another order). Allocation-free. Throws InputError
 // when this CPU cannot run `target`.
 void accelerations(const Model& model, Workspace& ws, const Eigen::VectorXd& x,

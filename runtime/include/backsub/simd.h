@@ -18,15 +18,17 @@ enum class SimdTarget {
   kScalar,  // no SIMD kernel: the header-only scalar code (the derivative path only)
   kSse2,  // x86-64 baseline: 2 doubles per register
   kAvx2,  // AVX2: 4 doubles per register
+  kAvx512,  // AVX-512 F, CD, DQ and BW: the batch rollout 8 doubles per register; the
+            // derivative path's effector lanes are AVX2's (docs/simd-dispatch.md)
 };
 
 // Every target, narrowest first (the table in simd.cpp, which also names each one's kernels).
 const std::vector<SimdTarget>& simdTargets();
-// "scalar", "sse2", "avx2": the names BACKSUB_SIMD and --simd take.
+// "scalar", "sse2", "avx2", "avx512": the names BACKSUB_SIMD and --simd take.
 const char* simdTargetName(SimdTarget target);
 // False when no target is called `name`.
 bool parseSimdTargetName(std::string_view name, SimdTarget* target);
-// Doubles per register (lanes): 1 for kScalar.
+// Doubles per register of the batch rollout (its lanes, instances): 1 for kScalar.
 int simdLanes(SimdTarget target);
 // Whether this CPU and operating system run the target's instructions.
 bool cpuSupports(SimdTarget target);
@@ -40,7 +42,8 @@ SimdTarget widestSimdTarget();
 SimdTarget selectSimdTarget(SimdTarget requested, const std::string& source);
 // The target called `name`, checked for this CPU: what --simd or BACKSUB_SIMD says, `source`
 // naming which. With `kernelsOnly`, only targets with SIMD kernels are accepted (the batch).
-// Throws InputError "<source>: must be sse2 or avx2, is 'neon'" (the accepted names listed).
+// Throws InputError "<source>: must be sse2, avx2 or avx512, is 'neon'" (the accepted names
+// listed).
 SimdTarget parseSimdTarget(std::string_view name, const std::string& source, bool kernelsOnly = false);
 
 // The environment variable that forces a target for a whole program. Only the edges read it (the

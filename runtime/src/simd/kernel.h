@@ -107,7 +107,10 @@ template <class Terms, class F>
 // One target's kernels: every entry point the generic code calls, in one table per target,
 // defined in its kernel_<arch>.cpp (BACKSUB_KERNEL_TABLE) and found by kernelsFor.
 struct SimdKernels {
-  int lanes;  // doubles per register: simdLanes() of the target
+  int lanes;  // doubles per register of the batch rollout: simdLanes() of the target
+  // Doubles per register of the effector lanes; a target may take another's (AVX-512 AVX2's,
+  // AVX2 without FMA SSE2's: simd.cpp), so it may be narrower than `lanes`.
+  int effectorLanes;
   // The batch rollout: runs lane groups (instances [g * lanes, (g + 1) * lanes)) until none is left.
   void (*runBatchGroups)(const BatchJob& job, unsigned worker);
   // The effector lanes, phase 1: every effector's terms; adds their contributions to the hub's
@@ -130,26 +133,28 @@ const SimdKernels& kernelsFor(SimdTarget target);
   BACKSUB_LANE_ENTRY_POINTS(ARCH)                                                                \
   namespace backsub::detail {                                                                    \
   extern const SimdKernels Name; /* external linkage: simd.cpp's table points at it */           \
-  const SimdKernels Name = {static_cast<int>(KernelBatch::size), &kernelRunBatchGroups,          \
-                            &kernelEffectorLaneSums, &kernelEffectorLaneAccelerations,           \
-                            &kernelLaneSinCos};                                                  \
+  const SimdKernels Name = {static_cast<int>(KernelBatch::size), static_cast<int>(KernelBatch::size), \
+                            &kernelRunBatchGroups, &kernelEffectorLaneSums,                      \
+                            &kernelEffectorLaneAccelerations, &kernelLaneSinCos};                \
   }
 // Half tables, for a target whose batch rollout and effector lanes are compiled with different
-// flags (AVX2: the lanes with FMA in kernel_avx2_fma.cpp, the batch without; simd.cpp joins the
-// halves). A half table's other entries are null: it is never returned by kernelsFor itself.
+// flags (AVX2: the lanes with FMA in kernel_avx2_fma.cpp, the batch without) or come from
+// different targets (AVX-512: its batch, AVX2's lanes); simd.cpp joins the halves. A half table's
+// other entries are null (and its other width 0): it is never returned by kernelsFor itself.
 #define BACKSUB_BATCH_KERNEL_TABLE(ARCH, Name)                                                    \
   BACKSUB_BATCH_ENTRY_POINT(ARCH)                                                                \
   namespace backsub::detail {                                                                    \
   extern const SimdKernels Name;                                                                 \
-  const SimdKernels Name = {static_cast<int>(KernelBatch::size), &kernelRunBatchGroups, nullptr,  \
-                            nullptr, nullptr};                                                   \
+  const SimdKernels Name = {static_cast<int>(KernelBatch::size), 0, &kernelRunBatchGroups,       \
+                            nullptr, nullptr, nullptr};                                          \
   }
 #define BACKSUB_LANE_KERNEL_TABLE(ARCH, Name)                                                     \
   BACKSUB_LANE_ENTRY_POINTS(ARCH)                                                                \
   namespace backsub::detail {                                                                    \
   extern const SimdKernels Name;                                                                 \
-  const SimdKernels Name = {static_cast<int>(KernelBatch::size), nullptr, &kernelEffectorLaneSums, \
-                            &kernelEffectorLaneAccelerations, &kernelLaneSinCos};                \
+  const SimdKernels Name = {0, static_cast<int>(KernelBatch::size), nullptr,                     \
+                            &kernelEffectorLaneSums, &kernelEffectorLaneAccelerations,           \
+                            &kernelLaneSinCos};                                                  \
   }
 // The entry points themselves; a half table's file instantiates only its half (the effector lanes
 // are most of a kernel file's compile time).
