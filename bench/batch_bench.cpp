@@ -12,6 +12,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "random_system.h"
@@ -71,18 +72,18 @@ std::vector<MetricRequest> sixMetrics() {
           {MetricKind::kPeakDeflection, dispersedBatch().layout().coordinateSlots().front().offset}};
 }
 
-// The batch rollout of `batch`. state.range(0): threads; range(1): SIMD target (0 sse2, 1 avx2);
-// range(2): without metrics (0), with the six (1), with the six and energy_balance_residual (2).
-void batched(benchmark::State& state, const BatchModel& (*instances)()) {
+// The batch rollout of `batch` on `target`. state.range(0): threads; range(1): without metrics
+// (0), with the six (1), with the six and energy_balance_residual (2).
+void batched(benchmark::State& state, const BatchModel& (*instances)(), SimdTarget target) {
   const BatchModel& batch = instances();
   BatchSettings s;
   s.simulation.integrator.dt = kDt;
   s.simulation.duration = kDuration;
   s.simulation.outputEvery = kOutputEvery;
   s.threads = static_cast<unsigned>(state.range(0));
-  s.simd = state.range(1) ? SimdTarget::kAvx2 : SimdTarget::kSse2;
-  if (state.range(2)) s.metrics = sixMetrics();
-  if (state.range(2) == 2) s.metrics.push_back({MetricKind::kEnergyBalanceResidual});
+  s.simd = target;
+  if (state.range(1)) s.metrics = sixMetrics();
+  if (state.range(1) == 2) s.metrics.push_back({MetricKind::kEnergyBalanceResidual});
   if (!cpuSupports(*s.simd)) {
     state.SkipWithError("this CPU lacks the SIMD target");
     return;
@@ -133,19 +134,27 @@ void oneAtATime(benchmark::State& state, const BatchModel& (*instances)()) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kInstances) * steps);
 }
 
+// The batch on every target with kernels (BatchRollout/Batch/<target>), a target this CPU lacks
+// reported as skipped; the sequential runs take Evaluator's default, the widest target.
 const bool registered = [] {
   benchmark::RegisterBenchmark("BatchRollout/Sequential", oneAtATime, &dispersedBatch)
       ->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark("BatchRollout/Batch", batched, &dispersedBatch)
-      ->ArgNames({"threads", "avx2", "metrics"})
-      ->Args({1, 0, 0})->Args({1, 1, 0})->Args({2, 1, 0})
-      ->Unit(benchmark::kMillisecond)->UseRealTime();
+  for (const SimdTarget t : simdTargets()) {
+    if (!hasSimdKernels(t)) continue;
+    benchmark::RegisterBenchmark((std::string("BatchRollout/Batch/") + simdTargetName(t)).c_str(), batched,
+                                 &dispersedBatch, t)
+        ->ArgNames({"threads", "metrics"})->Args({1, 0})->Args({2, 0})
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+  }
   benchmark::RegisterBenchmark("ClosedLoop/Sequential", oneAtATime, &controlledBatch)
       ->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark("ClosedLoop/Batch", batched, &controlledBatch)
-      ->ArgNames({"threads", "avx2", "metrics"})
-      ->Args({1, 1, 0})->Args({1, 1, 1})->Args({1, 1, 2})
-      ->Unit(benchmark::kMillisecond)->UseRealTime();
+  for (const SimdTarget t : simdTargets()) {
+    if (!hasSimdKernels(t)) continue;
+    benchmark::RegisterBenchmark((std::string("ClosedLoop/Batch/") + simdTargetName(t)).c_str(), batched,
+                                 &controlledBatch, t)
+        ->ArgNames({"threads", "metrics"})->Args({1, 0})->Args({1, 1})->Args({1, 2})
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+  }
   return true;
 }();
 

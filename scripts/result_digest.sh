@@ -22,9 +22,17 @@ for s in *.json; do
   "$cli" linearize "$s" --json >"$out/$n.linearize.json" 2>/dev/null || echo "exit $?" >"$out/$n.linearize.json"
   "$cli" validate "$s" >"$out/$n.validate.txt" 2>&1 || true
 done
-# A batch from built-in dispersions, closed loop (the slew default), one and two threads, both
-# instruction sets; the NetCDF files compared as their data (the global attributes hold times).
-for simd in sse2 avx2; do
+# A batch from built-in dispersions, closed loop (the slew default), one and two threads, every
+# instruction set this CPU runs (avx512 where Linux lists AVX-512 F, CD, DQ and BW: its dump then
+# equals avx2's, which equals sse2's); the NetCDF files compared as their data (the global
+# attributes hold times).
+targets=(sse2 avx2)
+flags=$(grep -m1 '^flags' /proc/cpuinfo)
+if [[ " $flags " == *" avx512f "* && " $flags " == *" avx512cd "* && " $flags " == *" avx512dq "* &&
+      " $flags " == *" avx512bw "* ]]; then
+  targets+=(avx512)
+fi
+for simd in "${targets[@]}"; do
   "$cli" batch "$here/bench/closed_loop_default.json" --count 8 --seed 3 --threads 2 --simd "$simd" \
     --out "$out/batch.$simd.nc" >/dev/null
   "$py" - "$out/batch.$simd.nc" >"$out/batch.$simd.dump.txt" <<'PY'
