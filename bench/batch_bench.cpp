@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "random_system.h"
+#include "simd_targets.h"
 
 namespace {
 
@@ -139,8 +140,7 @@ void oneAtATime(benchmark::State& state, const BatchModel& (*instances)()) {
 const bool registered = [] {
   benchmark::RegisterBenchmark("BatchRollout/Sequential", oneAtATime, &dispersedBatch)
       ->Unit(benchmark::kMillisecond)->UseRealTime();
-  for (const SimdTarget t : simdTargets()) {
-    if (!hasSimdKernels(t)) continue;
+  for (const SimdTarget t : testsupport::kernelTargets()) {
     benchmark::RegisterBenchmark((std::string("BatchRollout/Batch/") + simdTargetName(t)).c_str(), batched,
                                  &dispersedBatch, t)
         ->ArgNames({"threads", "metrics"})->Args({1, 0})->Args({2, 0})
@@ -148,8 +148,7 @@ const bool registered = [] {
   }
   benchmark::RegisterBenchmark("ClosedLoop/Sequential", oneAtATime, &controlledBatch)
       ->Unit(benchmark::kMillisecond)->UseRealTime();
-  for (const SimdTarget t : simdTargets()) {
-    if (!hasSimdKernels(t)) continue;
+  for (const SimdTarget t : testsupport::kernelTargets()) {
     benchmark::RegisterBenchmark((std::string("ClosedLoop/Batch/") + simdTargetName(t)).c_str(), batched,
                                  &controlledBatch, t)
         ->ArgNames({"threads", "metrics"})->Args({1, 0})->Args({1, 1})->Args({1, 2})

@@ -75,10 +75,9 @@ bool avx2Supported() { return __builtin_cpu_supports("avx2") != 0 && osSavesStat
 // Every instruction set kernel_avx512.cpp is compiled with (runtime/CMakeLists.txt: Eigen wants
 // -mfma beside -mavx512f, and -mavx2 is implied).
 bool avx512Supported() {
-  return __builtin_cpu_supports("avx512f") != 0 && __builtin_cpu_supports("avx512cd") != 0 &&
-         __builtin_cpu_supports("avx512dq") != 0 && __builtin_cpu_supports("avx512bw") != 0 &&
-         __builtin_cpu_supports("avx2") != 0 && __builtin_cpu_supports("fma") != 0 &&
-         osSavesState(kXcr0Avx512);
+  return avx2Supported() && __builtin_cpu_supports("fma") != 0 && __builtin_cpu_supports("avx512f") != 0 &&
+         __builtin_cpu_supports("avx512cd") != 0 && __builtin_cpu_supports("avx512dq") != 0 &&
+         __builtin_cpu_supports("avx512bw") != 0 && osSavesState(kXcr0Avx512);
 }
 
 struct TargetRow {

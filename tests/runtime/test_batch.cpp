@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "random_system.h"
+#include "simd_targets.h"
 
 namespace backsub {
 namespace {
@@ -138,13 +139,6 @@ TEST(Batch, OutputTimesAreThoseOfIntegrate) {
 // without FMA contraction: each gives SSE2's bits on one thread and on three. 19 instances are
 // 10, 5 and 3 lane groups, the last one partial on every target. A target this CPU lacks is
 // reported as skipped (CI machines may have no AVX-512).
-std::vector<SimdTarget> kernelTargets() {
-  std::vector<SimdTarget> t;
-  for (const SimdTarget target : simdTargets()) {
-    if (hasSimdKernels(target)) t.push_back(target);
-  }
-  return t;
-}
 class BatchBits : public ::testing::TestWithParam<SimdTarget> {};
 INSTANTIATE_TEST_SUITE_P(, BatchBits, ::testing::ValuesIn(kernelTargets()),
                          [](const auto& info) { return std::string(simdTargetName(info.param)); });

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "random_system.h"
+#include "simd_targets.h"
 
 namespace backsub {
 namespace {
@@ -185,13 +186,6 @@ TEST(BatchControl, MixedClosedLoopInstancesMatchSingleClosedLoopRuns) {
 // Every target with kernels gives SSE2's bits, on one thread and on two (docs/batch.md): the
 // mixed instances three times, each copy with its own initial rates, 21 instances in 11, 6 and
 // 3 lane groups. A target this CPU lacks is reported as skipped.
-std::vector<SimdTarget> kernelTargets() {
-  std::vector<SimdTarget> t;
-  for (const SimdTarget target : simdTargets()) {
-    if (hasSimdKernels(target)) t.push_back(target);
-  }
-  return t;
-}
 class BatchControlBits : public ::testing::TestWithParam<SimdTarget> {};
 INSTANTIATE_TEST_SUITE_P(, BatchControlBits, ::testing::ValuesIn(kernelTargets()),
                          [](const auto& info) { return std::string(simdTargetName(info.param)); });
