@@ -4,8 +4,8 @@ apart), against the same runs in-process on 2 threads: compute_batch (draws, sce
 summaries: what a task does) and the bare batch_rollout of the pre-built systems. Usage: PYTHONPATH=build/python python3 bench/campaign_overhead.py [RUNS] [BATCH]
 
 --closed-loop: the closed-loop campaign of bench/closed_loop_campaign.json (RUNS of them, default
-the file's 10,000) measured the same way, against the bare rollout with histories and metrics on
-one thread in one process (SAMPLE runs, default 512, scaled to RUNS on two cores; and on two
+the file's 10,000) measured the same way, against the bare rollout with the metrics (no histories:
+a campaign without retain.every keeps none) on one thread in one process (SAMPLE runs, default 512, scaled to RUNS on two cores; and on two
 threads, scaled to RUNS: the floor with both cores busy): what a task
 does on one thread (compute_batch), the campaign on a running 2-worker LocalCluster, and the whole
 command (`python3 -m backsub campaign FILE --out DIR --workers 2 --report`, cluster, plots and
@@ -59,12 +59,15 @@ def closed_loop(args):
     compute_batch(wdoc, [0])  # the worker's campaign built once, as in a worker
     timed("task_1_thread", lambda: compute_batch(wdoc, list(range(sample)), threads=1))
     systems = [c.system(r)[0] for r in range(sample)]
+    # The floor: the rollout with the campaign's metrics and nothing kept per output (a task asks
+    # for histories only with retain.every); and, beside it, without the metrics (their cost).
+    timed("rollout_bare_1_thread", lambda: _core.batch_rollout(systems, threads=1, histories=False))
     timed("rollout_with_metrics_1_thread",
-          lambda: _core.batch_rollout(systems, threads=1, histories=True, metrics=c.metric_requests()))
+          lambda: _core.batch_rollout(systems, threads=1, histories=False, metrics=c.metric_requests()))
     # Two threads on the two cores: what the machine gives two lanes of work at once (shared
     # caches, memory, and whatever else runs), the fairer floor under load.
     timed("rollout_with_metrics_2_threads",
-          lambda: _core.batch_rollout(systems, threads=2, histories=True, metrics=c.metric_requests()))
+          lambda: _core.batch_rollout(systems, threads=2, histories=False, metrics=c.metric_requests()))
     del systems
     rollout = out["rollout_with_metrics_1_thread"]
     two = out["rollout_with_metrics_2_threads"]
@@ -75,6 +78,7 @@ def closed_loop(args):
     floor_cpu = runs / sample * rollout["cpu_s"]
     out["floor_2_cores_s"] = round(floor_wall, 2)
     out["task_overhead"] = round(out["task_1_thread"]["wall_s"] / rollout["wall_s"] - 1, 4)
+    out["metrics_overhead"] = round(rollout["cpu_s"] / out["rollout_bare_1_thread"]["cpu_s"] - 1, 4)
     cluster = timed("cluster_startup", lambda: local_cluster(2))
     workers = psutil.Process().children(recursive=True)
     w0 = _cpu_of(workers)

@@ -37,7 +37,8 @@ def compute_batch(worker_doc_text, runs, threads=1):
     c = _worker_campaign(worker_doc_text)
     systems, drawn = zip(*(c.system(r) for r in runs))
     try:
-        out = _core.batch_rollout(list(systems), threads=threads, histories=True, metrics=c.metric_requests())
+        out = _core.batch_rollout(list(systems), threads=threads, histories=c.keeps_histories,
+                                  metrics=c.metric_requests(), summaries=True)
     except InputError as e:  # "instances[i]...": the i-th of this batch, named as the run it is
         m = re.match(r"instances\[(\d+)\](.*)", str(e), re.S)
         if m is None or int(m.group(1)) >= len(runs):
@@ -73,19 +74,6 @@ def _control_values(systems, names):
     return values
 
 
-def _max_abs(states, coords):
-    """(runs, len(coords)): the largest |value| of each listed state entry over the outputs, as
-    |max(max x, -min x)| of each run's (outputs, states) block: two reductions over contiguous
-    rows, no copy of the listed columns (3.1 -> 2.5 ms a 64-run batch; in a worker with Dask's
-    MALLOC_TRIM_THRESHOLD_ either took 55-90 ms, see local_cluster). A run with a non-finite
-    state is failed, and its value replaced by NaN, whichever of nanmax and max saw it."""
-    result = np.zeros((states.shape[0], len(coords)))
-    if coords:
-        for i in range(states.shape[0]):
-            result[i] = np.abs(np.maximum(states[i].max(axis=0)[coords], -states[i].min(axis=0)[coords]))
-    return result
-
-
 def summarize(c, runs, drawn, out, systems):
     names = [n for p, v in drawn[0].items() for n, _ in flatten(p, v)]
     # The #1164 lesson: every dispersed value is read back from the batch model (the controller's
@@ -109,34 +97,26 @@ def summarize(c, runs, drawn, out, systems):
         for n, a, w in zip(names, applied[i], want[i]):
             if a != w:
                 raise RuntimeError(f"runs[{runs[i]}]: {n}: drawn {float(w)!r} but the model has {a!r}")
-    states, diags = out["states"], out["diagnostics"]
     coord_names = coordinate_paths(out["state_names"])
     coords = [out["state_names"].index(n) for n in coord_names]
-    dn = _core.diagnostic_names()
-    energy = diags[:, :, dn.index("total_energy")]
-    # |H_N(t) - H_N(0)| as np.linalg.norm(axis=2) sums it, ((x0^2 + x1^2) + x2^2), from the three
-    # columns as they lie (a fancy index copied the batch's (runs, outputs, 3) first).
-    dh = [diags[:, :, k] - diags[:, :1, k] for k in (dn.index(f"H_N_{j}") for j in range(3))]
-    with np.errstate(invalid="ignore"):
-        result = {
-            "run": np.asarray(runs, np.int64),
-            "parameter": np.asarray(names, object),
-            "state": np.asarray(out["state_names"], object),
-            "coordinate": np.asarray([out["state_names"][k] for k in coords], object),
-            "parameters": applied,
-            "final_state": out["final_states"],
-            "max_abs_coordinate": _max_abs(states, coords),
-            "energy_drift": np.nanmax(np.abs(energy - energy[:, :1]), axis=1),
-            "momentum_drift": np.nanmax(np.sqrt((dh[0] * dh[0] + dh[1] * dh[1]) + dh[2] * dh[2]), axis=1),
-            "failed_step": out["failed_step"],
-        }
-    # A failed run's summaries are unknown, not the maxima of the outputs before it failed.
+    # Over the outputs, by the rollout (C++), without their histories; NaN for a failed run, whose
+    # summaries are unknown, not the maxima of the outputs before it failed.
+    result = {
+        "run": np.asarray(runs, np.int64),
+        "parameter": np.asarray(names, object),
+        "state": np.asarray(out["state_names"], object),
+        "coordinate": np.asarray([out["state_names"][k] for k in coords], object),
+        "parameters": applied,
+        "final_state": out["final_states"],
+        "max_abs_coordinate": out["peak_abs_states"][:, coords],
+        "energy_drift": out["energy_drift"],
+        "momentum_drift": out["momentum_drift"],
+        "failed_step": out["failed_step"],
+    }
     failed = out["failed_step"] > 0
-    for key in ("max_abs_coordinate", "energy_drift", "momentum_drift"):
-        result[key] = np.where(failed.reshape((-1,) + (1,) * (result[key].ndim - 1)), np.nan, result[key])
     if c.retain_every:
         result["time"] = np.asarray(out["t"])[::c.retain_every]
-        result["states"] = states[:, ::c.retain_every, :]
+        result["states"] = out["states"][:, ::c.retain_every, :]
     if c.metrics:
         # Passed through from the rollout (every step, C++); NaN for a failed run.
         result["metrics"] = np.where(failed[:, None], np.nan, out["metrics"])
@@ -421,7 +401,7 @@ def _run(c, store, out, scheduler, workers, batch_size, progress, start=None):
     done = store.done()
     todo = [r for r in range(c.runs) if r not in done]
     b = batch_size or c.batch_size
-    _core.check_batch_memory(c.base, b, histories=True)
+    _core.check_batch_memory(c.base, b, histories=c.keeps_histories, summaries=True)
     batches = [todo[i:i + b] for i in range(0, len(todo), b)]
     doc = worker_document(c)
     bar = tqdm(total=c.runs, initial=len(done), unit="run", file=sys.stderr, disable=not progress,

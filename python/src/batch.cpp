@@ -104,7 +104,8 @@ std::vector<MetricRequest> metricRequests(const py::list& metrics, const Model& 
 }
 
 py::dict batchRollout(const std::vector<std::shared_ptr<System>>& systems, unsigned threads,
-                      const std::optional<std::string>& simd, bool histories, const py::list& metrics) {
+                      const std::optional<std::string>& simd, bool histories, const py::list& metrics,
+                      bool summaries) {
   if (systems.empty()) throw InputError("systems: must not be empty");
   for (std::size_t i = 0; i < systems.size(); ++i) {
     if (!systems[i]) throw InputError("systems[" + std::to_string(i) + "]: must be a System, is None");
@@ -112,7 +113,7 @@ py::dict batchRollout(const std::vector<std::shared_ptr<System>>& systems, unsig
   const SimulationSettings& sim = systems.front()->scenario.simulation;
   BatchModel batch;
   checkBatchMemory(*systems.front()->model, systems.size(), batchOutputCount(sim), histories, maxResultBytes(),
-                   kMaxResultBytesVariable);
+                   kMaxResultBytesVariable, summaries);
   for (std::size_t i = 0; i < systems.size(); ++i) {
     const System& s = *systems[i];
     const SimulationSettings& own = s.scenario.simulation;
@@ -155,6 +156,22 @@ py::dict batchRollout(const std::vector<std::shared_ptr<System>>& systems, unsig
     out["diagnostics"] = d;
     out["inputs"] = u;
     out["pointing_error"] = e;
+  }
+  if (summaries) {
+    auto peak = zeros<double>({n, states});
+    auto energy = zeros<double>({n});
+    auto momentum = zeros<double>({n});
+    arrays.peakAbsStates = peak.mutable_data();
+    arrays.energyDrift = energy.mutable_data();
+    arrays.momentumDrift = momentum.mutable_data();
+    out["peak_abs_states"] = peak;
+    out["energy_drift"] = energy;
+    out["momentum_drift"] = momentum;
+    if (!histories) {
+      auto e = zeros<double>({n, outputs});
+      arrays.pointingError = e.mutable_data();
+      out["pointing_error"] = e;
+    }
   }
   auto metricValues = zeros<double>({n, static_cast<py::ssize_t>(shape.metrics)});
   arrays.metrics = metricValues.mutable_data();
@@ -230,6 +247,7 @@ std::shared_ptr<System> withOverrides(const System& s, const std::string& overri
 void bindBatch(py::module_& m) {
   m.def("batch_rollout", &batchRollout, py::arg("systems"), py::arg("threads") = 1,
         py::arg("simd") = py::none(), py::arg("histories") = true, py::arg("metrics") = py::list(),
+        py::arg("summaries") = false,
         "Integrates every System (one structure, rk4, the simulation settings of systems[0]) in one "
         "C++ batch rollout with the GIL released, each closed loop under its scenario's control "
         "section. Returns a dict of NumPy arrays: t (outputs), states, diagnostics and inputs "
@@ -237,9 +255,11 @@ void bindBatch(py::module_& m) {
         "(instance, input), initial_states, parameters (instance, parameter: read back from the "
         "batch model), parameter_names and state_names (scenario paths), input_names, controlled "
         "(instances with a controller), simd, threads, steps; pointing_error (instance, output; "
-        "degrees, only with histories) and metrics (instance, metric): the values of `metrics`, a "
+        "degrees, with histories or summaries) and metrics (instance, metric): the values of `metrics`, a "
         "list of {kind, input | coordinate, band_deg} dicts (docs/batch.md, Metrics) accumulated at "
-        "every step, NaN for a failed instance.");
+        "every step, NaN for a failed instance. With summaries, over the outputs without keeping "
+        "them (NaN for a failed instance): peak_abs_states (instance, state: the largest |value|), "
+        "energy_drift and momentum_drift (instance: the largest |E(t) - E(0)| and |H_N(t) - H_N(0)|).");
   m.def("metric_kinds", [] {
           py::dict out;
           for (int i = 0; i < kNumMetricKinds; ++i) {
@@ -253,12 +273,13 @@ void bindBatch(py::module_& m) {
         },
         "The metrics batch_rollout computes: {kind: (what it names: \"input\", \"coordinate\" or None, "
         "units or None for those of its input or coordinate)}.");
-  m.def("check_batch_memory", [](const System& s, std::size_t instances, bool histories) {
+  m.def("check_batch_memory", [](const System& s, std::size_t instances, bool histories, bool summaries) {
           checkBatchMemory(*s.model, instances, batchOutputCount(s.scenario.simulation), histories, maxResultBytes(),
-                           kMaxResultBytesVariable);
-        }, py::arg("system"), py::arg("instances"), py::arg("histories") = true,
+                           kMaxResultBytesVariable, summaries);
+        }, py::arg("system"), py::arg("instances"), py::arg("histories") = true, py::arg("summaries") = false,
         "Raises InputError, with the figure, when a batch_rollout of `instances` Systems like `system` "
-        "would take more memory than BACKSUB_MAX_RESULT_BYTES (default: half of the machine's).");
+        "(with those histories and summaries) would take more memory than BACKSUB_MAX_RESULT_BYTES "
+        "(default: half of the machine's).");
   m.def("output_count", [](const System& s) { return batchOutputCount(s.scenario.simulation); }, py::arg("system"),
         "How many outputs a batch_rollout of `system` keeps (its simulation settings).");
   m.def("check_json_file", [](const std::string& path) {

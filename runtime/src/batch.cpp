@@ -12,6 +12,7 @@
 #include <backsub/param_rules.h>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <exception>
 #include <limits>
@@ -65,6 +66,7 @@ class ArraySink : public detail::BatchSink {
             const std::vector<double>& saturated, unsigned workers)
       : model_(model), shape_(shape), out_(out), times_(batchOutputTimes(settings)), saturated_(saturated),
         scratch_(workers, Eigen::VectorXd(static_cast<Eigen::Index>(shape.states))) {
+    if (out.energyDrift || out.momentumDrift) initial_.resize(model.size());
     metrics_.reserve(model.size());
     for (std::size_t i = 0; i < model.size(); ++i) {
       metrics_.emplace_back(settings.metrics, model.control(i), settings.simulation.duration);
@@ -85,21 +87,40 @@ class ArraySink : public detail::BatchSink {
       for (std::size_t j = 0; j < shape_.inputs; ++j) to[j] = alive ? u[j * stride] : kNaN;
     }
     if (out_.pointingError) out_.pointingError[row] = alive ? metrics_[instance].pointingError(times_[k], x, stride) : kNaN;
-    if (out_.diagnostics) {
-      double* d = out_.diagnostics + row * BatchShape::kDiagnostics;
-      if (alive) {
-        const auto columns = diagnosticColumns(diagnostics(model_.instance(instance), s));
-        std::copy(columns.begin(), columns.end(), d);
-      } else {
-        std::fill(d, d + BatchShape::kDiagnostics, kNaN);
+    if (out_.peakAbsStates && alive) {
+      double* peak = out_.peakAbsStates + instance * shape_.states;
+      for (std::size_t i = 0; i < shape_.states; ++i) {
+        const double a = std::abs(s(static_cast<Eigen::Index>(i)));
+        peak[i] = k == 0 ? a : std::max(peak[i], a);
       }
     }
+    const bool drifts = !initial_.empty();
+    if (!out_.diagnostics && !drifts) return;
+    if (!alive) {
+      if (out_.diagnostics) {
+        double* d = out_.diagnostics + row * BatchShape::kDiagnostics;
+        std::fill(d, d + BatchShape::kDiagnostics, kNaN);
+      }
+      return;
+    }
+    const Diagnostics diag = diagnostics(model_.instance(instance), s);
+    if (out_.diagnostics) {
+      const auto columns = diagnosticColumns(diag);
+      std::copy(columns.begin(), columns.end(), out_.diagnostics + row * BatchShape::kDiagnostics);
+    }
+    if (drifts) addDrift(instance, k, diag);
   }
 
   void finish(std::size_t instance, const double* x, std::size_t stride, std::int64_t failedStep) override {
     double* f = out_.finalStates + instance * shape_.states;
     for (std::size_t i = 0; i < shape_.states; ++i) f[i] = x[i * stride];
     out_.failedStep[instance] = failedStep;
+    if (failedStep != 0) {  // a failed run's summaries are unknown, not those of the outputs before it failed
+      constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+      if (out_.peakAbsStates) std::fill(out_.peakAbsStates + instance * shape_.states, out_.peakAbsStates + (instance + 1) * shape_.states, kNaN);
+      if (out_.energyDrift) out_.energyDrift[instance] = kNaN;
+      if (out_.momentumDrift) out_.momentumDrift[instance] = kNaN;
+    }
     if (out_.metrics) {
       double* m = out_.metrics + instance * shape_.metrics;
       if (failedStep == 0) {
@@ -122,6 +143,22 @@ class ArraySink : public detail::BatchSink {
   }
 
  private:
+  struct Initial {
+    double energy = 0;
+    Vec3 h_N = Vec3::Zero();
+  };
+  void addDrift(std::size_t instance, std::size_t k, const Diagnostics& d) {
+    Initial& first = initial_[instance];
+    if (k == 0) first = {d.totalEnergy, d.angularMomentum_N};
+    const Vec3 dh = d.angularMomentum_N - first.h_N;
+    const double energy = std::abs(d.totalEnergy - first.energy);
+    const double momentum = std::sqrt((dh(0) * dh(0) + dh(1) * dh(1)) + dh(2) * dh(2));
+    if (out_.energyDrift) out_.energyDrift[instance] = k == 0 ? energy : std::max(out_.energyDrift[instance], energy);
+    if (out_.momentumDrift) {
+      out_.momentumDrift[instance] = k == 0 ? momentum : std::max(out_.momentumDrift[instance], momentum);
+    }
+  }
+
   const BatchModel& model_;
   BatchShape shape_;
   BatchOutputs out_;
@@ -129,6 +166,7 @@ class ArraySink : public detail::BatchSink {
   const std::vector<double>& saturated_;   // [instance][input], filled by the controllers
   std::vector<MetricAccumulator> metrics_;  // per instance
   std::vector<Eigen::VectorXd> scratch_;  // per worker, sized before the threads start
+  std::vector<Initial> initial_;           // per instance, for the drifts
 };
 
 // Every instance's controller (makeControl: the single runs' own), built and checked before the
@@ -264,7 +302,8 @@ std::size_t modelBytes(const Model& m) {
 }
 }  // namespace
 
-std::size_t batchMemoryBytes(const Model& first, std::size_t instances, std::size_t outputs, bool histories) {
+std::size_t batchMemoryBytes(const Model& first, std::size_t instances, std::size_t outputs, bool histories,
+                             bool summaries) {
   const std::size_t states = static_cast<std::size_t>(first.layout().size());
   std::size_t values = 0;  // the instance's rows: parameters, states, loads (one double each)
   first.forEachStore([&](const auto& s) {
@@ -274,8 +313,9 @@ std::size_t batchMemoryBytes(const Model& first, std::size_t instances, std::siz
   const std::size_t inputs = static_cast<std::size_t>(first.inputs().size());
   values += states + BatchModel::kNumLoadRows;
   std::size_t perInstance = modelBytes(first) + 2 * values * sizeof(double) + (states + inputs) * sizeof(double);
-  if (histories) {
-    const std::size_t perOutput = (states + inputs + BatchShape::kDiagnostics) * sizeof(double);
+  if (summaries) perInstance += states * sizeof(double) + 2 * sizeof(double);
+  if (histories || summaries) {
+    const std::size_t perOutput = ((histories ? states + inputs + BatchShape::kDiagnostics : 0) + 1) * sizeof(double);
     const std::size_t h = saturatingProduct(outputs, perOutput);
     perInstance = h > std::numeric_limits<std::size_t>::max() - perInstance ? std::numeric_limits<std::size_t>::max()
                                                                             : perInstance + h;
@@ -284,8 +324,8 @@ std::size_t batchMemoryBytes(const Model& first, std::size_t instances, std::siz
 }
 
 void checkBatchMemory(const Model& first, std::size_t instances, std::size_t outputs, bool histories,
-                      std::size_t maxBytes, const std::string& limitName) {
-  const std::size_t bytes = batchMemoryBytes(first, instances, outputs, histories);
+                      std::size_t maxBytes, const std::string& limitName, bool summaries) {
+  const std::size_t bytes = batchMemoryBytes(first, instances, outputs, histories, summaries);
   if (bytes <= maxBytes) return;
   throw InputError("the batch would take about " + formatBytes(static_cast<double>(bytes)) + " of memory (" +
                    std::to_string(instances) + " instances x " + std::to_string(outputs) + " outputs of " +

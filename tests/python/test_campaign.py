@@ -65,6 +65,28 @@ def test_batch_binding_equals_backsub_batch_and_single_runs(tmp_path):
         assert np.all(np.abs(out["states"][i] - alone.states) <= 1e-12 * (np.abs(alone.states) + scale))
 
 
+def test_the_rollouts_summaries_are_those_of_its_histories():
+    """Without histories a batch still reports, over its outputs, each state's largest |value|
+    and the largest energy and angular momentum drifts: the same bits as from the histories."""
+    nominal = _core.with_overrides(_core.System.load(DEFAULT), '{"simulation.duration": 3}', "test")
+    systems = [_core.with_overrides(nominal, json.dumps(o), f"instances[{i}]") for i, o in
+               enumerate([{}, {"hub.omega_BN_B": [0.02, -0.03, 0.05]}, {"hinged_rigid_bodies[1].theta": 0.2}])]
+    full = _core.batch_rollout(systems, histories=True)
+    alone = _core.batch_rollout(systems, histories=False, summaries=True)
+    assert "states" not in alone and "diagnostics" not in alone
+    x, d = full["states"], full["diagnostics"]
+    names = _core.diagnostic_names()
+    energy = d[:, :, names.index("total_energy")]
+    h = d[:, :, [names.index(f"H_N_{j}") for j in range(3)]] - d[:, :1, [names.index(f"H_N_{j}") for j in range(3)]]
+    assert np.array_equal(alone["peak_abs_states"], np.abs(x).max(axis=1))
+    assert np.array_equal(alone["energy_drift"], np.abs(energy - energy[:, :1]).max(axis=1))
+    assert np.array_equal(alone["momentum_drift"],
+                          np.sqrt((h[..., 0] ** 2 + h[..., 1] ** 2) + h[..., 2] ** 2).max(axis=1))
+    assert (alone["energy_drift"] > 0).all() and (alone["momentum_drift"] > 0).all()
+    assert np.array_equal(alone["pointing_error"], full["pointing_error"])
+    assert np.array_equal(alone["final_states"], full["final_states"])
+
+
 def test_every_dispersed_field_is_read_back_from_the_model(tmp_path):
     c = Campaign(campaign_doc(runs=5), "c.json")
     piece = compute_batch(worker_document(c), [0, 3, 4])
@@ -259,10 +281,10 @@ def test_the_default_batch_size_grows_with_the_runs_within_memory(monkeypatch):
 
     real = campaign._core.check_batch_memory
 
-    def limited(system, instances, histories=True):
+    def limited(system, instances, histories=True, summaries=False):
         if instances > 128:
             raise InputError(f"runs: a batch of {instances} would not fit")
-        return real(system, instances, histories=histories)
+        return real(system, instances, histories=histories, summaries=summaries)
 
     monkeypatch.setattr(campaign._core, "check_batch_memory", limited)
     assert Campaign(dict(base, runs=10000)).batch_size == 128

@@ -84,13 +84,16 @@ BatchShape batchShape(const BatchModel& model, const BatchSettings& settings);
 std::size_t batchOutputCount(const SimulationSettings& simulation);
 
 // Memory a batch of `instances` instances like `first` takes: each instance's stored model and
-// rows, its final state and, with `histories`, its states and diagnostics at every output.
-// Saturates at SIZE_MAX. An estimate within a small factor, for refusing early.
-std::size_t batchMemoryBytes(const Model& first, std::size_t instances, std::size_t outputs, bool histories);
+// rows, its final state and, with `histories`, its states, inputs, diagnostics and pointing error
+// at every output; with `summaries` (BatchOutputs' peaks and drifts), the peaks and the pointing
+// error at every output. Saturates at SIZE_MAX. An estimate within a small factor, for refusing
+// early.
+std::size_t batchMemoryBytes(const Model& first, std::size_t instances, std::size_t outputs, bool histories,
+                             bool summaries = false);
 // Throws InputError with the figure, its factors and `limitName` (how to raise maxBytes) when
 // batchMemoryBytes exceeds maxBytes: before anything is built or allocated.
 void checkBatchMemory(const Model& first, std::size_t instances, std::size_t outputs, bool histories,
-                      std::size_t maxBytes, const std::string& limitName);
+                      std::size_t maxBytes, const std::string& limitName, bool summaries = false);
 
 // The output times, outputs entries: the times integrate() calls its output at.
 std::vector<double> batchOutputTimes(const BatchSettings& settings);
@@ -110,6 +113,13 @@ struct BatchOutputs {
   double* metrics = nullptr;        // [instance][metric]: settings.metrics' values; NaN for a failed instance
   // [instance][output]: the pointing error (control.h) at each output, degrees; NaN once failed
   double* pointingError = nullptr;
+  // Over the outputs, without keeping them (a campaign's per-run summaries; NaN for a failed
+  // instance): [instance][state] the largest |value| of each state entry; [instance] the largest
+  // |E(t) - E(0)| and |H_N(t) - H_N(0)| of diagnostics()' totalEnergy and angularMomentum_N, the
+  // norm as ((h0^2 + h1^2) + h2^2)^(1/2).
+  double* peakAbsStates = nullptr;
+  double* energyDrift = nullptr;
+  double* momentumDrift = nullptr;
 };
 
 struct BatchStats {
