@@ -103,12 +103,14 @@ class ArraySink : public detail::BatchSink {
       }
       return;
     }
-    const Diagnostics diag = diagnostics(model_.instance(instance), s);
-    if (out_.diagnostics) {
-      const auto columns = diagnosticColumns(diag);
-      std::copy(columns.begin(), columns.end(), out_.diagnostics + row * BatchShape::kDiagnostics);
+    if (!out_.diagnostics) {
+      addDrift(instance, k, conservedQuantities(model_.instance(instance), s));
+      return;
     }
-    if (drifts) addDrift(instance, k, diag);
+    const Diagnostics diag = diagnostics(model_.instance(instance), s);
+    const auto columns = diagnosticColumns(diag);
+    std::copy(columns.begin(), columns.end(), out_.diagnostics + row * BatchShape::kDiagnostics);
+    if (drifts) addDrift(instance, k, {diag.totalEnergy, diag.angularMomentum_N});
   }
 
   void finish(std::size_t instance, const double* x, std::size_t stride, std::int64_t failedStep) override {
@@ -147,7 +149,7 @@ class ArraySink : public detail::BatchSink {
     double energy = 0;
     Vec3 h_N = Vec3::Zero();
   };
-  void addDrift(std::size_t instance, std::size_t k, const Diagnostics& d) {
+  void addDrift(std::size_t instance, std::size_t k, const ConservedQuantities& d) {
     Initial& first = initial_[instance];
     if (k == 0) first = {d.totalEnergy, d.angularMomentum_N};
     const Vec3 dh = d.angularMomentum_N - first.h_N;

@@ -6,6 +6,70 @@
 
 namespace backsub {
 
+namespace {
+
+// The first of diagnostics()' two passes: every body's mass properties, and its energy and momenta
+// with inertial velocities, B components.
+struct InertialSums {
+  double mass = 0;
+  Vec3 firstMoment_B = Vec3::Zero();
+  Vec3 firstMomentPrime_B = Vec3::Zero();
+  double kinetic = 0;
+  double potential = 0;
+  Vec3 P_B = Vec3::Zero();
+  Vec3 H_B = Vec3::Zero();  // about B
+};
+
+[[gnu::always_inline]] inline InertialSums inertialSums(const Model& model, const Eigen::VectorXd& x,
+                                                        const Vec3& v_BN_B, const Vec3& omega_BN_B) {
+  InertialSums sums;
+  forEachBodyState(model, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
+    using Type = typename std::decay_t<decltype(s)>::Type;
+    gen::MassProperties<double> props;
+    Type::massProperties(s.params[i], q, qDot, &props);
+    sums.mass += props.mass;
+    sums.firstMoment_B += props.firstMoment_B;
+    sums.firstMomentPrime_B += props.firstMomentPrime_B;
+    gen::EnergyMomentum<double> em;
+    Type::energyMomentum(s.params[i], q, qDot, v_BN_B, omega_BN_B, &em);
+    sums.kinetic += em.kineticEnergy;
+    sums.potential += em.potentialEnergy;
+    sums.P_B += em.linearMomentum_B;
+    sums.H_B += em.angularMomentum_B;
+  });
+  return sums;
+}
+
+// The system's center of mass in N, the gravity potential, the total energy and H_N from the first
+// pass: one expression each for diagnostics() and conservedQuantities().
+struct Inertial {
+  Vec3 r_CN_N, linearMomentum_N, angularMomentum_N;
+  double gravityPotential, totalEnergy;
+};
+[[gnu::always_inline]] inline Inertial inertial(const Model& model, const InertialSums& sums, const Vec3& r_BN_N,
+                                                const Mat3& dcm_NB) {
+  Inertial o;
+  o.r_CN_N = r_BN_N + dcm_NB * (sums.firstMoment_B / sums.mass);
+  o.linearMomentum_N = dcm_NB * sums.P_B;
+  o.gravityPotential = detail::gravityPotential(model.gravityMu(), sums.mass, o.r_CN_N);
+  o.totalEnergy = sums.kinetic + sums.potential + o.gravityPotential;
+  // H_N = sum (r_BN + r_iB) x m v_i + I w = r_BN x P + H_B.
+  o.angularMomentum_N = r_BN_N.cross(o.linearMomentum_N) + dcm_NB * sums.H_B;
+  return o;
+}
+
+}  // namespace
+
+[[gnu::flatten]] ConservedQuantities conservedQuantities(const Model& model, const Eigen::VectorXd& x) {
+  checkStateSize(model, x.size());
+  const Vec3 r_BN_N = x.segment<3>(StateLayout::kPosition);
+  const Mat3 dcm_BN = dcmFromMrp(x.segment<3>(StateLayout::kAttitude));
+  const Vec3 omega_BN_B = x.segment<3>(StateLayout::kRate);
+  const Vec3 v_BN_B = dcm_BN * Vec3(x.segment<3>(StateLayout::kVelocity));
+  const Inertial o = inertial(model, inertialSums(model, x, v_BN_B, omega_BN_B), r_BN_N, dcm_BN.transpose());
+  return {o.totalEnergy, o.angularMomentum_N};
+}
+
 // Flattened: every body's generated massProperties and energyMomentum inlined here, so that what
 // this function does not read of them (the inertias and their rates) is not computed.
 [[gnu::flatten]] Diagnostics diagnostics(const Model& model, const Eigen::VectorXd& x) {
@@ -17,31 +81,13 @@ namespace backsub {
   const Vec3 omega_BN_B = x.segment<3>(StateLayout::kRate);
   const Vec3 v_BN_B = dcm_BN * v_BN_N;
 
-  // Every body's mass properties (for C and its velocity relative to B).
-  double mass = 0;
-  Vec3 firstMoment_B = Vec3::Zero();
-  Vec3 firstMomentPrime_B = Vec3::Zero();
   // Energy and momenta twice: with inertial velocities, and relative to C. The relative sums
   // are taken directly rather than as differences of inertial ones, which would lose every
   // digit of a 10 J spin to a 1e10 J orbit.
-  double kinetic = 0;
-  double potential = 0;
-  Vec3 P_B = Vec3::Zero();
-  Vec3 H_B = Vec3::Zero();  // about B, inertial velocities
-  forEachBodyState(model, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
-    using Type = typename std::decay_t<decltype(s)>::Type;
-    gen::MassProperties<double> props;
-    Type::massProperties(s.params[i], q, qDot, &props);
-    mass += props.mass;
-    firstMoment_B += props.firstMoment_B;
-    firstMomentPrime_B += props.firstMomentPrime_B;
-    gen::EnergyMomentum<double> em;
-    Type::energyMomentum(s.params[i], q, qDot, v_BN_B, omega_BN_B, &em);
-    kinetic += em.kineticEnergy;
-    potential += em.potentialEnergy;
-    P_B += em.linearMomentum_B;
-    H_B += em.angularMomentum_B;
-  });
+  const InertialSums sums = inertialSums(model, x, v_BN_B, omega_BN_B);
+  const double mass = sums.mass;
+  const Vec3& firstMoment_B = sums.firstMoment_B;
+  const Vec3& firstMomentPrime_B = sums.firstMomentPrime_B;
 
   const Vec3 c_B = firstMoment_B / mass;  // r_CB
   const Vec3 cPrime_B = firstMomentPrime_B / mass;
@@ -60,17 +106,16 @@ namespace backsub {
     H_rel_B += em.angularMomentum_B;
   });
 
+  const Inertial o = inertial(model, sums, r_BN_N, dcm_NB);
   Diagnostics d;
   d.mass = mass;
-  d.r_CN_N = r_BN_N + dcm_NB * c_B;
+  d.r_CN_N = o.r_CN_N;
   d.v_CN_N = v_BN_N + dcm_NB * (omega_BN_B.cross(c_B) + cPrime_B);
-  d.linearMomentum_N = dcm_NB * P_B;
-  const double gravityPotential = detail::gravityPotential(model.gravityMu(), mass, d.r_CN_N);
-
-  d.totalEnergy = kinetic + potential + gravityPotential;
-  // H_N = sum (r_BN + r_iB) x m v_i + I w = r_BN x P + H_B.
-  d.angularMomentum_N = r_BN_N.cross(d.linearMomentum_N) + dcm_NB * H_B;
-  d.rotationalEnergy = kineticRelative + potential;
+  d.linearMomentum_N = o.linearMomentum_N;
+  const double gravityPotential = o.gravityPotential;
+  d.totalEnergy = o.totalEnergy;
+  d.angularMomentum_N = o.angularMomentum_N;
+  d.rotationalEnergy = kineticRelative + sums.potential;
   // About C: H_C = H_B - c x P (P_rel vanishes up to rounding; kept for exactness).
   d.rotationalAngularMomentum_N = dcm_NB * (H_rel_B - c_B.cross(P_rel_B));
   d.orbitalEnergy = 0.5 * mass * d.v_CN_N.squaredNorm() + gravityPotential;

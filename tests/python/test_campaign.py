@@ -65,12 +65,17 @@ def test_batch_binding_equals_backsub_batch_and_single_runs(tmp_path):
         assert np.all(np.abs(out["states"][i] - alone.states) <= 1e-12 * (np.abs(alone.states) + scale))
 
 
-def test_the_rollouts_summaries_are_those_of_its_histories():
+@pytest.mark.parametrize("scenario,overrides", [
+    ("default.json", [{}, {"hub.omega_BN_B": [0.02, -0.03, 0.05]}, {"hinged_rigid_bodies[1].theta": 0.2}]),
+    ("orbit.json", [{}, {"hub.omega_BN_B": [0.01, 0.02, -0.01]}]),  # gravity: its potential and C
+])
+def test_the_rollouts_summaries_are_those_of_its_histories(scenario, overrides):
     """Without histories a batch still reports, over its outputs, each state's largest |value|
     and the largest energy and angular momentum drifts: the same bits as from the histories."""
-    nominal = _core.with_overrides(_core.System.load(DEFAULT), '{"simulation.duration": 3}', "test")
-    systems = [_core.with_overrides(nominal, json.dumps(o), f"instances[{i}]") for i, o in
-               enumerate([{}, {"hub.omega_BN_B": [0.02, -0.03, 0.05]}, {"hinged_rigid_bodies[1].theta": 0.2}])]
+    path = os.path.join(os.environ["BACKSUB_SCENARIOS"], scenario)
+    nominal = _core.with_overrides(_core.System.load(path), '{"simulation.duration": 3, "simulation.output_every": 10}',
+                                   "test")
+    systems = [_core.with_overrides(nominal, json.dumps(o), f"instances[{i}]") for i, o in enumerate(overrides)]
     full = _core.batch_rollout(systems, histories=True)
     alone = _core.batch_rollout(systems, histories=False, summaries=True)
     assert "states" not in alone and "diagnostics" not in alone
