@@ -11,7 +11,10 @@ does on one thread (compute_batch), the campaign on a running 2-worker LocalClus
 command (`python3 -m backsub campaign FILE --out DIR --workers 2 --report`, cluster, plots and
 report included). Wall and CPU seconds (this process, the workers, the command's children) and the
 load average before each. Usage: ... campaign_overhead.py --closed-loop [RUNS] [SAMPLE]
-[--no-end-to-end]"""
+[--no-end-to-end]
+
+--bracketed [RUNS]: the whole command between two floors of every run (bracketed() below).
+Usage: ... campaign_overhead.py --bracketed [RUNS]"""
 
 import json
 import logging
@@ -111,7 +114,57 @@ def closed_loop(args):
     print(json.dumps(out))
 
 
+def bracketed(args):
+    """The whole command between two full floors: every run's bare rollout with the metrics, on
+    two threads in this process, in the campaign's batches (what the two workers' rollouts cost
+    with both cores busy, nothing else), before and after the command, so that a drift of the
+    shared machine's speed shows as a difference between the two floors."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    with open(os.path.join(here, "closed_loop_campaign.json"), encoding="utf-8") as f:
+        doc = json.load(f)
+    doc["scenario"] = os.path.join(here, doc["scenario"])
+    if args:
+        doc["runs"] = int(args[0])
+    c = Campaign(doc, "bench")
+    out = {"runs": c.runs, "batch_size": c.batch_size}
+
+    def floor():
+        load = os.getloadavg()[0]
+        wall = cpu = 0.0
+        for first in range(0, c.runs, c.batch_size):
+            systems = [c.system(r)[0] for r in range(first, min(c.runs, first + c.batch_size))]
+            t0, c0 = time.perf_counter(), time.process_time()
+            _core.batch_rollout(systems, threads=2, histories=False, metrics=c.metric_requests())
+            wall += time.perf_counter() - t0
+            cpu += time.process_time() - c0
+        return {"wall_s": round(wall, 2), "cpu_s": round(cpu, 2), "load": round(load, 2)}
+
+    out["floor_before"] = floor()
+    with tempfile.TemporaryDirectory() as folder:
+        path = os.path.join(folder, "campaign.json")
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(doc, f)
+        command = [sys.executable, "-m", "backsub", "campaign", path, "--out", os.path.join(folder, "RESULTS"),
+                   "--workers", "2", "--report", "--no-progress"]
+        load = os.getloadavg()[0]
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+        wall = time.perf_counter() - t0
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    out["end_to_end"] = {"wall_s": round(wall, 2), "load": round(load, 2),
+                         "cpu_s": round(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime, 2)}
+    out["floor_after"] = floor()
+    for key in ("wall_s", "cpu_s"):
+        mean = (out["floor_before"][key] + out["floor_after"][key]) / 2
+        out[f"end_to_end_overhead_{key[:-2]}"] = round(out["end_to_end"][key] / mean - 1, 4)
+    out["load_after"] = [round(x, 2) for x in os.getloadavg()]
+    print(json.dumps(out))
+
+
 def main():
+    if "--bracketed" in sys.argv[1:]:
+        return bracketed([a for a in sys.argv[1:] if a != "--bracketed"])
     if "--closed-loop" in sys.argv[1:]:
         return closed_loop([a for a in sys.argv[1:] if a != "--closed-loop"])
     here = os.path.dirname(os.path.abspath(__file__))
