@@ -36,14 +36,39 @@ def _cpu_of(processes):
     return sum(sum(p.cpu_times()[:2]) for p in processes)
 
 
-def closed_loop(args):
-    import psutil
+def _closed_loop_doc():
+    """bench/closed_loop_campaign.json, its scenario path made absolute."""
     here = os.path.dirname(os.path.abspath(__file__))
-    end_to_end = "--no-end-to-end" not in args
-    args = [a for a in args if a != "--no-end-to-end"]
     with open(os.path.join(here, "closed_loop_campaign.json"), encoding="utf-8") as f:
         doc = json.load(f)
     doc["scenario"] = os.path.join(here, doc["scenario"])
+    return doc
+
+
+def _end_to_end(doc):
+    """`python3 -m backsub campaign` on `doc` with two workers, the report included: wall and CPU
+    seconds (the command and its workers) and the load average before it."""
+    with tempfile.TemporaryDirectory() as folder:
+        path = os.path.join(folder, "campaign.json")
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(doc, f)
+        command = [sys.executable, "-m", "backsub", "campaign", path, "--out", os.path.join(folder, "RESULTS"),
+                   "--workers", "2", "--report", "--no-progress"]
+        load = os.getloadavg()[0]
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+        wall = time.perf_counter() - t0
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return {"wall_s": round(wall, 3), "cpu_s": round(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime, 3),
+            "load": round(load, 2)}
+
+
+def closed_loop(args):
+    import psutil
+    end_to_end = "--no-end-to-end" not in args
+    args = [a for a in args if a != "--no-end-to-end"]
+    doc = _closed_loop_doc()
     runs = int(args[0]) if args else doc["runs"]
     sample = min(int(args[1]) if len(args) > 1 else 512, runs)
     doc["runs"] = runs
@@ -95,17 +120,7 @@ def closed_loop(args):
     out["campaign_cpu_overhead"] = round((camp["cpu_s"] + camp["worker_cpu_s"]) / floor_cpu - 1, 4)
     out["campaign_overhead_vs_2_threads"] = round(camp["wall_s"] / out["floor_2_threads_s"] - 1, 4)
     if end_to_end:
-        with tempfile.TemporaryDirectory() as folder:
-            path = os.path.join(folder, "campaign.json")
-            with open(path, "w", encoding="utf-8") as f:
-                json.dump(doc, f)
-            command = [sys.executable, "-m", "backsub", "campaign", path, "--out", os.path.join(folder, "RESULTS"),
-                       "--workers", "2", "--report", "--no-progress"]
-            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-            timed("end_to_end", lambda: subprocess.run(command, check=True, stdout=subprocess.DEVNULL))
-            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        e = out["end_to_end"]
-        e["cpu_s"] = round(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime, 3)  # the command and its workers
+        e = out["end_to_end"] = _end_to_end(doc)
         out["end_to_end_overhead"] = round(e["wall_s"] / floor_wall - 1, 4)
         out["end_to_end_cpu_overhead"] = round(e["cpu_s"] / floor_cpu - 1, 4)
         out["end_to_end_overhead_vs_2_threads"] = round(e["wall_s"] / out["floor_2_threads_s"] - 1, 4)
@@ -119,10 +134,7 @@ def bracketed(args):
     two threads in this process, in the campaign's batches (what the two workers' rollouts cost
     with both cores busy, nothing else), before and after the command, so that a drift of the
     shared machine's speed shows as a difference between the two floors."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    with open(os.path.join(here, "closed_loop_campaign.json"), encoding="utf-8") as f:
-        doc = json.load(f)
-    doc["scenario"] = os.path.join(here, doc["scenario"])
+    doc = _closed_loop_doc()
     if args:
         doc["runs"] = int(args[0])
     c = Campaign(doc, "bench")
@@ -140,20 +152,7 @@ def bracketed(args):
         return {"wall_s": round(wall, 2), "cpu_s": round(cpu, 2), "load": round(load, 2)}
 
     out["floor_before"] = floor()
-    with tempfile.TemporaryDirectory() as folder:
-        path = os.path.join(folder, "campaign.json")
-        with open(path, "w", encoding="utf-8") as f:
-            json.dump(doc, f)
-        command = [sys.executable, "-m", "backsub", "campaign", path, "--out", os.path.join(folder, "RESULTS"),
-                   "--workers", "2", "--report", "--no-progress"]
-        load = os.getloadavg()[0]
-        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        t0 = time.perf_counter()
-        subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
-        wall = time.perf_counter() - t0
-        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    out["end_to_end"] = {"wall_s": round(wall, 2), "load": round(load, 2),
-                         "cpu_s": round(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime, 2)}
+    out["end_to_end"] = _end_to_end(doc)
     out["floor_after"] = floor()
     for key in ("wall_s", "cpu_s"):
         mean = (out["floor_before"][key] + out["floor_after"][key]) / 2

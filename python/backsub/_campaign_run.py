@@ -37,8 +37,7 @@ def compute_batch(worker_doc_text, runs, threads=1):
     c = _worker_campaign(worker_doc_text)
     systems, drawn = zip(*(c.system(r) for r in runs))
     try:
-        out = _core.batch_rollout(list(systems), threads=threads, histories=c.keeps_histories,
-                                  metrics=c.metric_requests(), summaries=True)
+        out = _core.batch_rollout(list(systems), threads=threads, metrics=c.metric_requests(), **c.batch_outputs())
     except InputError as e:  # "instances[i]...": the i-th of this batch, named as the run it is
         m = re.match(r"instances\[(\d+)\](.*)", str(e), re.S)
         if m is None or int(m.group(1)) >= len(runs):
@@ -113,13 +112,12 @@ def summarize(c, runs, drawn, out, systems):
         "momentum_drift": out["momentum_drift"],
         "failed_step": out["failed_step"],
     }
-    failed = out["failed_step"] > 0
     if c.retain_every:
         result["time"] = np.asarray(out["t"])[::c.retain_every]
         result["states"] = out["states"][:, ::c.retain_every, :]
     if c.metrics:
-        # Passed through from the rollout (every step, C++); NaN for a failed run.
-        result["metrics"] = np.where(failed[:, None], np.nan, out["metrics"])
+        # Passed through from the rollout (every step, C++), which gives a failed run NaN.
+        result["metrics"] = out["metrics"]
         result["metric_names"] = list(c.metrics)  # the worker's order (its document is sorted)
         keep = pointing_indices(len(out["t"]))
         result["pointing_time"] = np.asarray(out["t"])[keep]
@@ -401,7 +399,7 @@ def _run(c, store, out, scheduler, workers, batch_size, progress, start=None):
     done = store.done()
     todo = [r for r in range(c.runs) if r not in done]
     b = batch_size or c.batch_size
-    _core.check_batch_memory(c.base, b, histories=c.keeps_histories, summaries=True)
+    _core.check_batch_memory(c.base, b, **c.batch_outputs())
     batches = [todo[i:i + b] for i in range(0, len(todo), b)]
     doc = worker_document(c)
     bar = tqdm(total=c.runs, initial=len(done), unit="run", file=sys.stderr, disable=not progress,

@@ -202,7 +202,7 @@ class Campaign:
         if not isinstance(self.retain_every, int) or isinstance(self.retain_every, bool) or self.retain_every < 0:
             raise InputError(f"{source}: retain.every: must be an integer >= 0 (0: no histories)")
         self.batch_size = self._int("batch_size", 1) if "batch_size" in doc else \
-            default_batch_size(base, self.runs, self.keeps_histories)
+            default_batch_size(base, self.runs, self.batch_outputs())
         self.allow_failures = doc.get("allow_failures", False)
         if not isinstance(self.allow_failures, bool):
             raise InputError(f"{source}: allow_failures: must be true or false")
@@ -228,7 +228,7 @@ class Campaign:
                 raise InputError(f"{source}: plots.envelopes: '{n}' is not a state (expected one of "
                                  f"{', '.join(self.state_paths)})")
         # What one batch and the whole results take, before the first run.
-        _core.check_batch_memory(base, self.batch_size, histories=self.keeps_histories, summaries=True)
+        _core.check_batch_memory(base, self.batch_size, **self.batch_outputs())
         # results.nc is assembled in memory: every run's summaries and retained history.
         n_states = len(self.state_paths)
         per_run = 8 * (len(self.parameter_names()) + n_states + len(coordinate_paths(self.state_paths)) + 4)
@@ -252,11 +252,10 @@ class Campaign:
         """The dispersed values' names (flattened paths), in the order of the results."""
         return [n for p, v in self.draw(0).items() for n, _ in flatten(p, v)] if self.dispersions else []
 
-    @property
-    def keeps_histories(self):
-        """Whether a batch keeps every output's state (retain.every): the summaries and metrics
-        come from the rollout without them."""
-        return bool(self.retain_every)
+    def batch_outputs(self):
+        """What a batch keeps, as batch_rollout's and check_batch_memory's arguments: the summaries
+        over the outputs always, every output's history only with retain.every."""
+        return {"histories": bool(self.retain_every), "summaries": True}
 
     def metric_requests(self):
         """The batch rollout's `metrics` argument, in the order of self.metrics."""
@@ -338,16 +337,16 @@ def read_json(path):
         raise InputError(f"{path}: invalid JSON: {e}") from None
 
 
-def default_batch_size(base, runs, histories):
+def default_batch_size(base, runs, outputs):
     """The batch size of a campaign file without batch_size: DEFAULT_BATCH, or runs / DEFAULT_TASKS
     rounded up when larger, at most MAX_DEFAULT_BATCH, and halved (not below DEFAULT_BATCH) while
-    one batch (with its histories when it keeps them) would exceed the memory limit
+    one batch keeping `outputs` (Campaign.batch_outputs) would exceed the memory limit
     (check_batch_memory). The results are the same bits whatever the batch size
     (docs/campaign-format.md, Reproducibility)."""
     b = min(MAX_DEFAULT_BATCH, max(DEFAULT_BATCH, -(-runs // DEFAULT_TASKS)))
     while b > DEFAULT_BATCH:
         try:
-            _core.check_batch_memory(base, b, histories=histories, summaries=True)
+            _core.check_batch_memory(base, b, **outputs)
             return b
         except InputError:
             b = max(DEFAULT_BATCH, b // 2)

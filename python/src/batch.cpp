@@ -147,14 +147,16 @@ py::dict batchRollout(const std::vector<std::shared_ptr<System>>& systems, unsig
     auto x = zeros<double>({n, outputs, states});
     auto d = zeros<double>({n, outputs, static_cast<py::ssize_t>(BatchShape::kDiagnostics)});
     auto u = zeros<double>({n, outputs, inputs});
-    auto e = zeros<double>({n, outputs});
     arrays.states = x.mutable_data();
     arrays.diagnostics = d.mutable_data();
     arrays.inputs = u.mutable_data();
-    arrays.pointingError = e.mutable_data();
     out["states"] = x;
     out["diagnostics"] = d;
     out["inputs"] = u;
+  }
+  if (histories || summaries) {
+    auto e = zeros<double>({n, outputs});
+    arrays.pointingError = e.mutable_data();
     out["pointing_error"] = e;
   }
   if (summaries) {
@@ -167,11 +169,6 @@ py::dict batchRollout(const std::vector<std::shared_ptr<System>>& systems, unsig
     out["peak_abs_states"] = peak;
     out["energy_drift"] = energy;
     out["momentum_drift"] = momentum;
-    if (!histories) {
-      auto e = zeros<double>({n, outputs});
-      arrays.pointingError = e.mutable_data();
-      out["pointing_error"] = e;
-    }
   }
   auto metricValues = zeros<double>({n, static_cast<py::ssize_t>(shape.metrics)});
   arrays.metrics = metricValues.mutable_data();

@@ -95,22 +95,19 @@ class ArraySink : public detail::BatchSink {
       }
     }
     const bool drifts = !initial_.empty();
-    if (!out_.diagnostics && !drifts) return;
-    if (!alive) {
-      if (out_.diagnostics) {
-        double* d = out_.diagnostics + row * BatchShape::kDiagnostics;
+    if (out_.diagnostics) {
+      double* d = out_.diagnostics + row * BatchShape::kDiagnostics;
+      if (!alive) {
         std::fill(d, d + BatchShape::kDiagnostics, kNaN);
+        return;
       }
-      return;
-    }
-    if (!out_.diagnostics) {
+      const Diagnostics diag = diagnostics(model_.instance(instance), s);
+      const auto columns = diagnosticColumns(diag);
+      std::copy(columns.begin(), columns.end(), d);
+      if (drifts) addDrift(instance, k, {diag.totalEnergy, diag.angularMomentum_N});
+    } else if (drifts && alive) {  // the drifts alone: diagnostics()' first pass
       addDrift(instance, k, conservedQuantities(model_.instance(instance), s));
-      return;
     }
-    const Diagnostics diag = diagnostics(model_.instance(instance), s);
-    const auto columns = diagnosticColumns(diag);
-    std::copy(columns.begin(), columns.end(), out_.diagnostics + row * BatchShape::kDiagnostics);
-    if (drifts) addDrift(instance, k, {diag.totalEnergy, diag.angularMomentum_N});
   }
 
   void finish(std::size_t instance, const double* x, std::size_t stride, std::int64_t failedStep) override {

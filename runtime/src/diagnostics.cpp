@@ -86,11 +86,8 @@ struct Inertial {
   // digit of a 10 J spin to a 1e10 J orbit.
   const InertialSums sums = inertialSums(model, x, v_BN_B, omega_BN_B);
   const double mass = sums.mass;
-  const Vec3& firstMoment_B = sums.firstMoment_B;
-  const Vec3& firstMomentPrime_B = sums.firstMomentPrime_B;
-
-  const Vec3 c_B = firstMoment_B / mass;  // r_CB
-  const Vec3 cPrime_B = firstMomentPrime_B / mass;
+  const Vec3 c_B = sums.firstMoment_B / mass;  // r_CB
+  const Vec3 cPrime_B = sums.firstMomentPrime_B / mass;
   // v_CN = v_BN + omega x c + c'; the hub translating with -(omega x c + c') makes C still.
   const Vec3 v_BC_B = -(omega_BN_B.cross(c_B) + cPrime_B);
 
@@ -112,13 +109,12 @@ struct Inertial {
   d.r_CN_N = o.r_CN_N;
   d.v_CN_N = v_BN_N + dcm_NB * (omega_BN_B.cross(c_B) + cPrime_B);
   d.linearMomentum_N = o.linearMomentum_N;
-  const double gravityPotential = o.gravityPotential;
   d.totalEnergy = o.totalEnergy;
   d.angularMomentum_N = o.angularMomentum_N;
   d.rotationalEnergy = kineticRelative + sums.potential;
   // About C: H_C = H_B - c x P (P_rel vanishes up to rounding; kept for exactness).
   d.rotationalAngularMomentum_N = dcm_NB * (H_rel_B - c_B.cross(P_rel_B));
-  d.orbitalEnergy = 0.5 * mass * d.v_CN_N.squaredNorm() + gravityPotential;
+  d.orbitalEnergy = 0.5 * mass * d.v_CN_N.squaredNorm() + o.gravityPotential;
   d.orbitalAngularMomentum_N = d.r_CN_N.cross(mass * d.v_CN_N);
   return d;
 }

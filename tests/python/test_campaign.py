@@ -82,7 +82,8 @@ def test_the_rollouts_summaries_are_those_of_its_histories(scenario, overrides):
     x, d = full["states"], full["diagnostics"]
     names = _core.diagnostic_names()
     energy = d[:, :, names.index("total_energy")]
-    h = d[:, :, [names.index(f"H_N_{j}") for j in range(3)]] - d[:, :1, [names.index(f"H_N_{j}") for j in range(3)]]
+    h_columns = [names.index(f"H_N_{j}") for j in range(3)]
+    h = d[:, :, h_columns] - d[:, :1, h_columns]
     assert np.array_equal(alone["peak_abs_states"], np.abs(x).max(axis=1))
     assert np.array_equal(alone["energy_drift"], np.abs(energy - energy[:, :1]).max(axis=1))
     assert np.array_equal(alone["momentum_drift"],
