@@ -127,6 +127,8 @@ class Dispersion:
                 self.nominal.append(np.asarray(node, float))
             except (TypeError, ValueError):  # control.type, control.states, ...
                 raise InputError(f"{where}: '{p}': not a number, vector or matrix") from None
+        self._flat = np.concatenate([v.ravel() for v in self.nominal])  # every path's entries, in order
+        self._offsets = np.cumsum([0] + [v.size for v in self.nominal]).tolist()
         shapes = {"inertia": [(3, 3)], "rotation": [(3, 3), (3,)]}.get(self.dist)
         for p, v in zip(self.paths, self.nominal):
             if shapes is not None and v.shape not in shapes:
@@ -135,12 +137,22 @@ class Dispersion:
 
     def draw(self, rng):
         """[(path, value)]: the dispersed values, drawn in path order."""
+        if self.dist in ("normal", "uniform"):
+            # Every path's entries in one call and one expression: NumPy's Generator fills an
+            # array value by value, so these are the bits of one call per path.
+            x = self._scaled(self._flat, self._variates(rng, self._flat.size), getattr(self, self.size))
+            return [(p, x[a] if x0.ndim == 0 else x[a:b].reshape(x0.shape))
+                    for p, x0, a, b in zip(self.paths, self.nominal, self._offsets, self._offsets[1:])]
         return [(p, self._one(rng, x0)) for p, x0 in zip(self.paths, self.nominal)]
 
-    def _scale(self, rng, x0, size):
-        z = rng.standard_normal(np.shape(x0)) if self.dist != "uniform" else \
-            rng.uniform(-1.0, 1.0, np.shape(x0))
+    def _variates(self, rng, shape):
+        return rng.standard_normal(shape) if self.dist != "uniform" else rng.uniform(-1.0, 1.0, shape)
+
+    def _scaled(self, x0, z, size):
         return x0 * (1 + size * z) if self.relative else x0 + size * z
+
+    def _scale(self, rng, x0, size):
+        return self._scaled(x0, self._variates(rng, np.shape(x0)), size)
 
     def _random_rotation(self, rng, bound):
         axis = rng.standard_normal(3)
