@@ -11,7 +11,7 @@ from scipy.spatial.transform import Rotation
 
 from backsub import InputError, _core
 from backsub._campaign_run import compute_batch, run_campaign, worker_document
-from backsub.campaign import Campaign, dcm_to_mrp, flatten, mrp_to_dcm
+from backsub.campaign import Campaign, _get, dcm_to_mrp, flatten, mrp_to_dcm
 from conftest import run_cli, write_json
 
 DEFAULT = os.path.join(os.environ["BACKSUB_SCENARIOS"], "default.json")
@@ -130,6 +130,29 @@ def test_draws_depend_only_on_seed_and_run_and_stay_physical():
         inertia = d["hub.I_Bc_B"]
         assert np.array_equal(inertia, inertia.T) and np.linalg.eigvalsh(inertia).min() > 0
         assert np.all(np.abs(d["hub.omega_BN_B"] - nominal["hub"]["omega_BN_B"]) <= 0.002)
+
+
+def test_a_runs_values_follow_the_documented_stream():
+    # docs/campaign-format.md, Reproducibility: dispersion by dispersion, path by path, in file
+    # order, one generator per (seed, run); here computed path by path, one variate call each.
+    scalar = [d for d in DISPERSIONS if d["distribution"] in ("normal", "uniform")]
+    c = Campaign(campaign_doc(dispersions=scalar), "c.json")
+    nominal = json.loads(c.base_json)
+    for run in (0, 5):
+        rng = np.random.default_rng(np.random.SeedSequence(7, spawn_key=(run, 0)))
+        want = {}
+        for d in scalar:
+            for p in _core.expand_path(c.base_json, d["path"], "test"):
+                x0 = np.asarray(_get(nominal, p, "test"), float)
+                if d["distribution"] == "normal":
+                    z, size = rng.standard_normal(x0.shape), d["sigma"]
+                else:
+                    z, size = rng.uniform(-1.0, 1.0, x0.shape), d["half_width"]
+                want[p] = x0 * (1 + size * z) if d.get("relative") else x0 + size * z
+        got = c.draw(run)
+        assert list(got) == list(want) and len(want) > 4  # [*] expanded
+        for p in want:
+            assert np.shape(got[p]) == np.shape(want[p]) and np.asarray(got[p]).tobytes() == np.asarray(want[p]).tobytes(), p
 
 
 def test_mrp_conversions_match_scipy():
