@@ -394,21 +394,38 @@ def run_campaign(c, out, scheduler=None, workers=None, batch_size=None, progress
             start.close()
 
 
+def split_runs(todo, size, slots=1, grain=_core.BATCH_LANES_MAX):
+    """`todo` in consecutive batches of at most `size` runs, as even as they can be, their number
+    a multiple of `slots` (the cluster's worker threads) where there are runs enough, so that the
+    last tasks end together (10,000 runs in batches of 256 were 39 full batches and one of 16 on
+    two workers: one worker computed a whole batch alone). Every batch but the last is a multiple
+    of `grain` runs (the widest lane group) when `size` allows: no lane group is padded."""
+    if not todo:
+        return []
+    g = grain if size >= grain else 1
+    grains, most = -(-len(todo) // g), size // g  # the runs in groups of g; groups per batch at most
+    slots = max(1, slots)
+    needed = -(-grains // most)
+    n = min(grains, -(-needed // slots) * slots)
+    q, extra = divmod(grains, n)  # the first `extra` batches take one group more
+    ends = [min(len(todo), e * g) for e in np.cumsum([q + (k < extra) for k in range(n)]).tolist()]
+    return [todo[a:e] for a, e in zip([0] + ends[:-1], ends)]
+
+
 def _run(c, store, out, scheduler, workers, batch_size, progress, start=None):
     from tqdm import tqdm
     done = store.done()
     todo = [r for r in range(c.runs) if r not in done]
     b = batch_size or c.batch_size
     _core.check_batch_memory(c.base, b, **c.batch_outputs())
-    batches = [todo[i:i + b] for i in range(0, len(todo), b)]
     doc = worker_document(c)
     bar = tqdm(total=c.runs, initial=len(done), unit="run", file=sys.stderr, disable=not progress,
                smoothing=0.1)
-    if batches and workers == 0 and scheduler is None:
-        for runs in batches:  # in-process, no Dask: the reference the distributed runs must equal
+    if todo and workers == 0 and scheduler is None:
+        for runs in split_runs(todo, b):  # in-process, no Dask: the reference the distributed runs must equal
             store.add(compute_batch(doc, runs))
             bar.update(len(runs))
-    elif batches:
+    elif todo:
         from distributed import Client, as_completed
         cluster = None
         if start is not None:
@@ -417,7 +434,8 @@ def _run(c, store, out, scheduler, workers, batch_size, progress, start=None):
             cluster = client_of = local_cluster(workers or os.cpu_count() or 1)
         client = Client(scheduler or client_of)
         try:
-            futures = [client.submit(compute_batch, doc, runs, pure=False) for runs in batches]
+            slots = sum(w["nthreads"] for w in client.scheduler_info()["workers"].values())
+            futures = [client.submit(compute_batch, doc, runs, pure=False) for runs in split_runs(todo, b, slots)]
             for future in as_completed(futures):
                 piece = future.result()
                 store.add(piece)

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <optional>
@@ -26,6 +27,7 @@
 #include <backsub/limits.h>
 #include <backsub/paths.h>
 #include <backsub/scenario.h>
+#include <backsub/simd.h>
 
 #include "core.h"
 #include "interrupt.h"
@@ -319,6 +321,11 @@ void bindBatch(py::module_& m) {
         }, py::arg("path"), py::arg("shape"),
         "The field paths of every entry of a value of `shape` at `path`, in C order: path, "
         "path[i] or path[i][j] (the names of batch and campaign parameters).");
+  // The widest lane group of any batch target (AVX-512: 8 instances): a campaign's batches are
+  // multiples of it, so that no lane group is padded on any worker.
+  int lanes = 1;
+  for (SimdTarget t : simdTargets()) lanes = std::max(lanes, simdLanes(t));
+  m.attr("BATCH_LANES_MAX") = lanes;
   m.def("with_overrides", &withOverrides, py::arg("system"), py::arg("overrides"), py::arg("where"),
         "A new System: `system`'s scenario with overrides (JSON text: an object of field paths, "
         "as `backsub batch --overrides`) applied and validated; InputError messages start with `where`.");

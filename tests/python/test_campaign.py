@@ -10,7 +10,7 @@ import xarray as xr
 from scipy.spatial.transform import Rotation
 
 from backsub import InputError, _core
-from backsub._campaign_run import compute_batch, run_campaign, worker_document
+from backsub._campaign_run import compute_batch, run_campaign, split_runs, worker_document
 from backsub.campaign import Campaign, _get, dcm_to_mrp, flatten, mrp_to_dcm
 from conftest import run_cli, write_json
 
@@ -179,6 +179,26 @@ def test_two_worker_local_cluster_equals_the_serial_run(tmp_path):
     whole = compute_batch(worker_document(c), list(range(12)))
     assert np.array_equal(whole["final_state"], serial.final_state.values)
     assert_same(xr.load_dataset(tmp_path / "dask" / "results.nc"), serial)
+    # 12 runs in batches of at most 5 on two workers: 4 of 3, not 5, 5 and 2.
+    manifest = json.load(open(tmp_path / "dask" / "manifest.json"))
+    assert sorted(len(p["runs"]) for p in manifest["pieces"]) == [3, 3, 3, 3]
+
+
+def test_runs_are_split_evenly_into_a_multiple_of_the_workers():
+    lanes = _core.BATCH_LANES_MAX
+    for runs, size, slots in [(10000, 256, 2), (10000, 256, 1), (12, 5, 2), (3, 64, 2), (5, 2, 4),
+                              (7, 3, 2), (1, 9, 8), (1000, 64, 2), (2049, 65, 3)]:
+        todo = list(range(100, 100 + runs))
+        batches = split_runs(todo, size, slots)
+        lengths = [len(b) for b in batches]
+        grain = lanes if size >= lanes else 1
+        groups = -(-runs // grain)
+        assert sum(batches, []) == todo and max(lengths) <= size
+        assert all(n % grain == 0 for n in lengths[:-1]) and max(lengths) - min(lengths[:-1] or lengths) <= grain
+        assert len(batches) % slots == 0 or len(batches) == groups  # too few runs: a lane group each
+        assert len(batches) < -(-groups // (size // grain)) + slots  # no more batches than that needs
+    assert len(split_runs(list(range(10000)), 256, 2)) == 40
+    assert split_runs([], 4, 2) == []
 
 
 @pytest.mark.parametrize("dispersion, message", [
