@@ -65,7 +65,7 @@ def _campaign(args):
     from ._core import InputError
     from .campaign import load_campaign
     from ._campaign_run import DiskFullError, run_campaign, _write_atomic
-    from ._campaign_report import plot_campaign, plot_metrics, requirements_table, statistics_table
+    from ._campaign_report import import_plotting, plot_campaign, plot_metrics, requirements_table, statistics_table
     try:
         if args.workers is not None and args.workers < 0:
             raise InputError(f"--workers: must be >= 0, is {args.workers}")
@@ -74,7 +74,8 @@ def _campaign(args):
         c = load_campaign(args.campaign)
         plots = c.doc.get("plots")
         results = run_campaign(c, args.out, args.scheduler, args.workers, args.batch_size,
-                               progress=not args.no_progress)
+                               progress=not args.no_progress,
+                               meanwhile=import_plotting if plots or c.metrics else None)
         print(statistics_table(results))
         if plots:
             path = os.path.join(args.out, "plots.png")

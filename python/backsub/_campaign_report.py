@@ -134,6 +134,15 @@ def _most_explaining(ds, values):
     return best, rho
 
 
+def import_plotting():
+    """Imports what the plots need (matplotlib with Agg, scipy.stats: about a second), on a thread
+    while the workers compute, instead of after the last run."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot  # noqa: F401
+    import scipy.stats  # noqa: F401
+
+
 def plot_metrics(ds, path, metrics):
     """One image: per metric a histogram and an empirical CDF with the requirement line and a
     scatter against the dispersed value with the largest |Spearman rho|; then the envelope

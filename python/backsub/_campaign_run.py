@@ -377,8 +377,10 @@ def _complete(out, c):
     return m["campaign"] == c.digest and len({r for p in m["pieces"] for r in p["runs"]}) == c.runs
 
 
-def run_campaign(c, out, scheduler=None, workers=None, batch_size=None, progress=True):
-    """Computes every run not yet in `out`; returns the combined results Dataset."""
+def run_campaign(c, out, scheduler=None, workers=None, batch_size=None, progress=True, meanwhile=None):
+    """Computes every run not yet in `out`; returns the combined results Dataset. `meanwhile`, a
+    function, runs on a thread of its own once the runs are submitted (the command's imports of
+    what it does after them)."""
     start = None
     if c.checks_runs() and scheduler is None and workers != 0 and not _complete(out, c):
         start = _ClusterStart(workers or os.cpu_count() or 1)
@@ -386,7 +388,7 @@ def run_campaign(c, out, scheduler=None, workers=None, batch_size=None, progress
         c.check_runs()
         store = Store(out, c)
         try:
-            return _run(c, store, out, scheduler, workers, batch_size, progress, start)
+            return _run(c, store, out, scheduler, workers, batch_size, progress, start, meanwhile)
         finally:
             store.close()
     finally:
@@ -412,7 +414,7 @@ def split_runs(todo, size, slots=1, grain=_core.BATCH_LANES_MAX):
     return [todo[a:e] for a, e in zip([0] + ends[:-1], ends)]
 
 
-def _run(c, store, out, scheduler, workers, batch_size, progress, start=None):
+def _run(c, store, out, scheduler, workers, batch_size, progress, start=None, meanwhile=None):
     from tqdm import tqdm
     done = store.done()
     todo = [r for r in range(c.runs) if r not in done]
@@ -436,6 +438,8 @@ def _run(c, store, out, scheduler, workers, batch_size, progress, start=None):
         try:
             slots = sum(w["nthreads"] for w in client.scheduler_info()["workers"].values())
             futures = [client.submit(compute_batch, doc, runs, pure=False) for runs in split_runs(todo, b, slots)]
+            if meanwhile is not None:
+                threading.Thread(target=meanwhile, name="backsub meanwhile", daemon=True).start()
             for future in as_completed(futures):
                 piece = future.result()
                 store.add(piece)
