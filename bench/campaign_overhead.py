@@ -28,7 +28,7 @@ import time
 from distributed import LocalCluster
 
 from backsub import _core
-from backsub._campaign_run import compute_batch, local_cluster, run_campaign, worker_document
+from backsub._campaign_run import compute_batch, local_cluster, run_campaign, split_runs, worker_document
 from backsub.campaign import Campaign
 
 
@@ -143,8 +143,8 @@ def bracketed(args):
     def floor():
         load = os.getloadavg()[0]
         wall = cpu = 0.0
-        for first in range(0, c.runs, c.batch_size):
-            systems = [c.system(r)[0] for r in range(first, min(c.runs, first + c.batch_size))]
+        for runs in split_runs(list(range(c.runs)), c.batch_size, 2):
+            systems = [c.system(r)[0] for r in runs]
             t0, c0 = time.perf_counter(), time.process_time()
             _core.batch_rollout(systems, threads=2, histories=False, metrics=c.metric_requests())
             wall += time.perf_counter() - t0
