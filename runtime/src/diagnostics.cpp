@@ -1,73 +1,18 @@
 #include <backsub/diagnostics.h>
 
 #include <backsub/detail/energy_balance.h>
+#include <backsub/detail/inertial_sums.h>
 #include <backsub/dynamics.h>
 #include <backsub/mrp.h>
 
 namespace backsub {
 
-namespace {
-
-// The first of diagnostics()' two passes: every body's mass properties, and its energy and momenta
-// with inertial velocities, B components.
-struct InertialSums {
-  double mass = 0;
-  Vec3 firstMoment_B = Vec3::Zero();
-  Vec3 firstMomentPrime_B = Vec3::Zero();
-  double kinetic = 0;
-  double potential = 0;
-  Vec3 P_B = Vec3::Zero();
-  Vec3 H_B = Vec3::Zero();  // about B
-};
-
-[[gnu::always_inline]] inline InertialSums inertialSums(const Model& model, const Eigen::VectorXd& x,
-                                                        const Vec3& v_BN_B, const Vec3& omega_BN_B) {
-  InertialSums sums;
-  forEachBodyState(model, x, [&](const auto& s, std::size_t i, const auto& q, const auto& qDot) {
-    using Type = typename std::decay_t<decltype(s)>::Type;
-    gen::MassProperties<double> props;
-    Type::massProperties(s.params[i], q, qDot, &props);
-    sums.mass += props.mass;
-    sums.firstMoment_B += props.firstMoment_B;
-    sums.firstMomentPrime_B += props.firstMomentPrime_B;
-    gen::EnergyMomentum<double> em;
-    Type::energyMomentum(s.params[i], q, qDot, v_BN_B, omega_BN_B, &em);
-    sums.kinetic += em.kineticEnergy;
-    sums.potential += em.potentialEnergy;
-    sums.P_B += em.linearMomentum_B;
-    sums.H_B += em.angularMomentum_B;
-  });
-  return sums;
-}
-
-// The system's center of mass in N, the gravity potential, the total energy and H_N from the first
-// pass: one expression each for diagnostics() and conservedQuantities().
-struct Inertial {
-  Vec3 r_CN_N, linearMomentum_N, angularMomentum_N;
-  double gravityPotential, totalEnergy;
-};
-[[gnu::always_inline]] inline Inertial inertial(const Model& model, const InertialSums& sums, const Vec3& r_BN_N,
-                                                const Mat3& dcm_NB) {
-  Inertial o;
-  o.r_CN_N = r_BN_N + dcm_NB * (sums.firstMoment_B / sums.mass);
-  o.linearMomentum_N = dcm_NB * sums.P_B;
-  o.gravityPotential = detail::gravityPotential(model.gravityMu(), sums.mass, o.r_CN_N);
-  o.totalEnergy = sums.kinetic + sums.potential + o.gravityPotential;
-  // H_N = sum (r_BN + r_iB) x m v_i + I w = r_BN x P + H_B.
-  o.angularMomentum_N = r_BN_N.cross(o.linearMomentum_N) + dcm_NB * sums.H_B;
-  return o;
-}
-
-}  // namespace
-
-[[gnu::flatten]] ConservedQuantities conservedQuantities(const Model& model, const Eigen::VectorXd& x) {
+// detail::conserved in double, called, not flattened into this function: flattened here, GCC
+// schedules it ~1.7 % worse (callgrind) than the template flattened on its own.
+ConservedQuantities conservedQuantities(const Model& model, const Eigen::VectorXd& x) {
   checkStateSize(model, x.size());
-  const Vec3 r_BN_N = x.segment<3>(StateLayout::kPosition);
-  const Mat3 dcm_BN = dcmFromMrp(x.segment<3>(StateLayout::kAttitude));
-  const Vec3 omega_BN_B = x.segment<3>(StateLayout::kRate);
-  const Vec3 v_BN_B = dcm_BN * Vec3(x.segment<3>(StateLayout::kVelocity));
-  const Inertial o = inertial(model, inertialSums(model, x, v_BN_B, omega_BN_B), r_BN_N, dcm_BN.transpose());
-  return {o.totalEnergy, o.angularMomentum_N};
+  const detail::Conserved<double> c = detail::conserved(model, x);
+  return {c.totalEnergy, c.angularMomentum_N};
 }
 
 // Flattened: every body's generated massProperties and energyMomentum inlined here, so that what
@@ -84,7 +29,7 @@ struct Inertial {
   // Energy and momenta twice: with inertial velocities, and relative to C. The relative sums
   // are taken directly rather than as differences of inertial ones, which would lose every
   // digit of a 10 J spin to a 1e10 J orbit.
-  const InertialSums sums = inertialSums(model, x, v_BN_B, omega_BN_B);
+  const detail::InertialSums<double> sums = detail::inertialSums(model, x, v_BN_B, omega_BN_B);
   const double mass = sums.mass;
   const Vec3 c_B = sums.firstMoment_B / mass;  // r_CB
   const Vec3 cPrime_B = sums.firstMomentPrime_B / mass;
@@ -103,7 +48,7 @@ struct Inertial {
     H_rel_B += em.angularMomentum_B;
   });
 
-  const Inertial o = inertial(model, sums, r_BN_N, dcm_NB);
+  const detail::Inertial<double> o = detail::inertial(model, sums, r_BN_N, dcm_NB);
   Diagnostics d;
   d.mass = mass;
   d.r_CN_N = o.r_CN_N;
