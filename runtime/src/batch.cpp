@@ -3,6 +3,7 @@
 // simd/kernel_<arch>.cpp.
 #include <backsub/batch.h>
 
+#include <backsub/detail/inertial_sums.h>
 #include <backsub/detail/rk4.h>
 #include <backsub/dynamics.h>
 #include <backsub/errors.h>
@@ -74,9 +75,11 @@ class ArraySink : public detail::BatchSink {
   }
   // Some metric needs the loads' powers at the RK4 stages (the same requests for every instance).
   bool stages() const { return !metrics_.empty() && metrics_.front().needsStages(); }
+  // The drifts without the diagnostics' histories: the kernel hands output() the conserved quantities.
+  bool laneDrifts() const { return !initial_.empty() && !out_.diagnostics; }
 
   void output(unsigned worker, std::size_t instance, std::size_t k, const double* x, const double* u,
-              std::size_t stride, bool alive) override {
+              std::size_t stride, bool alive, const double* conserved) override {
     constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
     Eigen::VectorXd& s = scratch_[worker];
     for (Eigen::Index i = 0; i < s.size(); ++i) s(i) = alive ? x[static_cast<std::size_t>(i) * stride] : kNaN;
@@ -105,8 +108,8 @@ class ArraySink : public detail::BatchSink {
       const auto columns = diagnosticColumns(diag);
       std::copy(columns.begin(), columns.end(), d);
       if (drifts) addDrift(instance, k, {diag.totalEnergy, diag.angularMomentum_N});
-    } else if (drifts && alive) {  // the drifts alone: diagnostics()' first pass
-      addDrift(instance, k, conservedQuantities(model_.instance(instance), s));
+    } else if (drifts && alive) {  // the drifts alone: diagnostics()' first pass, from the lanes
+      addDrift(instance, k, {conserved[0], Vec3(conserved[stride], conserved[2 * stride], conserved[3 * stride])});
     }
   }
 
@@ -146,7 +149,7 @@ class ArraySink : public detail::BatchSink {
     double energy = 0;
     Vec3 h_N = Vec3::Zero();
   };
-  void addDrift(std::size_t instance, std::size_t k, const ConservedQuantities& d) {
+  void addDrift(std::size_t instance, std::size_t k, const detail::Conserved<double>& d) {
     Initial& first = initial_[instance];
     if (k == 0) first = {d.totalEnergy, d.angularMomentum_N};
     const Vec3 dh = d.angularMomentum_N - first.h_N;
@@ -377,6 +380,7 @@ BatchStats batchRollout(const BatchModel& model, const BatchSettings& settings, 
   job.control = controllers.any() ? &controllers : nullptr;
   job.stepwise = !settings.metrics.empty();
   job.stages = sink.stages();
+  job.drifts = sink.laneDrifts();
   job.nextGroup = &nextGroup;
   job.stopped = &stopped;
   const auto run = detail::kernelsFor(stats.simd).runBatchGroups;

@@ -7,14 +7,6 @@
 
 namespace backsub {
 
-// detail::conserved in double, called, not flattened into this function: flattened here, GCC
-// schedules it ~1.7 % worse (callgrind) than the template flattened on its own.
-ConservedQuantities conservedQuantities(const Model& model, const Eigen::VectorXd& x) {
-  checkStateSize(model, x.size());
-  const detail::Conserved<double> c = detail::conserved(model, x);
-  return {c.totalEnergy, c.angularMomentum_N};
-}
-
 // Flattened: every body's generated massProperties and energyMomentum inlined here, so that what
 // this function does not read of them (the inertias and their rates) is not computed.
 [[gnu::flatten]] Diagnostics diagnostics(const Model& model, const Eigen::VectorXd& x) {

@@ -71,7 +71,8 @@ def test_batch_binding_equals_backsub_batch_and_single_runs(tmp_path):
 ])
 def test_the_rollouts_summaries_are_those_of_its_histories(scenario, overrides):
     """Without histories a batch still reports, over its outputs, each state's largest |value|
-    and the largest energy and angular momentum drifts: the same bits as from the histories."""
+    (the same bits as from the histories) and the largest energy and angular momentum drifts, from
+    E and H_N computed in the lanes: the histories' (the double path) to their rounding."""
     path = os.path.join(os.environ["BACKSUB_SCENARIOS"], scenario)
     nominal = _core.with_overrides(_core.System.load(path), '{"simulation.duration": 3, "simulation.output_every": 10}',
                                    "test")
@@ -85,9 +86,15 @@ def test_the_rollouts_summaries_are_those_of_its_histories(scenario, overrides):
     h_columns = [names.index(f"H_N_{j}") for j in range(3)]
     h = d[:, :, h_columns] - d[:, :1, h_columns]
     assert np.array_equal(alone["peak_abs_states"], np.abs(x).max(axis=1))
-    assert np.array_equal(alone["energy_drift"], np.abs(energy - energy[:, :1]).max(axis=1))
-    assert np.array_equal(alone["momentum_drift"],
-                          np.sqrt((h[..., 0] ** 2 + h[..., 1] ** 2) + h[..., 2] ** 2).max(axis=1))
+    # The lanes' sin, cos and sums differ from the double path's in the last bits (docs/batch.md,
+    # How exact): a bound of 64 ulps of the largest |E| and |H_N|, where a drift taken from another
+    # instance or output would miss by the drift itself (1e-9 of |H_N| and more here, without gravity).
+    eps = np.finfo(float).eps
+    e_scale = np.abs(energy).max(axis=1)
+    h_scale = np.linalg.norm(d[:, :, h_columns], axis=2).max(axis=1)
+    assert np.all(np.abs(alone["energy_drift"] - np.abs(energy - energy[:, :1]).max(axis=1)) <= 64 * eps * e_scale)
+    momentum = np.sqrt((h[..., 0] ** 2 + h[..., 1] ** 2) + h[..., 2] ** 2).max(axis=1)
+    assert np.all(np.abs(alone["momentum_drift"] - momentum) <= 64 * eps * h_scale)
     assert (alone["energy_drift"] > 0).all() and (alone["momentum_drift"] > 0).all()
     assert np.array_equal(alone["pointing_error"], full["pointing_error"])
     assert np.array_equal(alone["final_states"], full["final_states"])

@@ -115,8 +115,8 @@ struct BatchOutputs {
   double* pointingError = nullptr;
   // Over the outputs, without keeping them (a campaign's per-run summaries; NaN for a failed
   // instance): [instance][state] the largest |value| of each state entry; [instance] the largest
-  // |E(t) - E(0)| and |H_N(t) - H_N(0)| of diagnostics()' totalEnergy and angularMomentum_N, the
-  // norm as ((h0^2 + h1^2) + h2^2)^(1/2).
+  // |E(t) - E(0)| and |H_N(t) - H_N(0)|, E and H_N by diagnostics()' first pass in the lanes
+  // (detail::conserved: equal to diagnostics()' to rounding), the norm as ((h0^2 + h1^2) + h2^2)^(1/2).
   double* peakAbsStates = nullptr;
   double* energyDrift = nullptr;
   double* momentumDrift = nullptr;

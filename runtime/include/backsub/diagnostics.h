@@ -24,13 +24,6 @@ struct Diagnostics {
 // Throws std::invalid_argument when x does not have model.layout().size() elements.
 Diagnostics diagnostics(const Model& model, const Eigen::VectorXd& x);
 
-// diagnostics()' totalEnergy and angularMomentum_N, the same bits, without its second pass (the
-// quantities relative to C): what a batch's drift summaries read at every output.
-struct ConservedQuantities {
-  double totalEnergy = 0;
-  Vec3 angularMomentum_N = Vec3::Zero();
-};
-ConservedQuantities conservedQuantities(const Model& model, const Eigen::VectorXd& x);
 // diagnostics(model, x).totalEnergy without the rest (the energy balance asks for it at every
 // step): the same sums, the gravity potential's center of mass from firstMoment (equal to
 // rounding). Allocation-free.

@@ -16,11 +16,13 @@ namespace backsub::detail {
 // Where a kernel delivers each instance's results. `x` is that instance's state, entry i at
 // x[i * stride], and `u` its inputs likewise. Called from worker threads: `worker` selects
 // per-thread scratch space.
+// With BatchJob::drifts, output's `conserved` is the instance's total energy and H_N at x
+// (detail::conserved, computed in the lanes), entry j at conserved[j * stride]; null otherwise.
 class BatchSink {
  public:
   virtual ~BatchSink() = default;
   virtual void output(unsigned worker, std::size_t instance, std::size_t k, const double* x,
-                      const double* u, std::size_t stride, bool alive) = 0;
+                      const double* u, std::size_t stride, bool alive, const double* conserved) = 0;
   virtual void finish(std::size_t instance, const double* x, std::size_t stride,
                       std::int64_t failedStep) = 0;
   // With BatchJob::stepwise: the initial state, then every step's (of size h, ending at t, u
@@ -59,6 +61,7 @@ struct BatchJob {
   BatchControl* control = nullptr;  // null: every instance open loop
   bool stepwise = false;            // call sink->start and sink->step (the metrics)
   bool stages = false;              // and sink->stage, and the energies (with stepwise)
+  bool drifts = false;              // hand sink->output each output's total energy and H_N
   std::atomic<std::size_t>* nextGroup = nullptr;  // lane groups are taken in this order
   std::atomic<bool>* stopped = nullptr;
 };

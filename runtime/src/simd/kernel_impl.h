@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <backsub/detail/energy_balance.h>
+#include <backsub/detail/inertial_sums.h>
 #include <backsub/detail/rk4.h>
 #include <backsub/dynamics.h>
 #include <backsub/mrp.h>
@@ -127,9 +128,17 @@ void runGroup(const BatchJob& job, unsigned worker, std::size_t first) {
     for (Eigen::Index j = 0; j < m; ++j) u(j) = B::load_unaligned(inputLanes.data() + j * static_cast<Eigen::Index>(W));
     if (std::any_of(failed.begin(), failed.end(), [](bool f) { return f; })) fail(failed, i);
   };
+  // With job.drifts, the total energy and H_N at every output, lane by lane: entry j at [j * W].
+  std::array<double, 4 * W> conservedLanes{};
   const auto deliver = [&](std::size_t k) {
+    if (job.drifts) {
+      const Conserved<B> c = conserved(model, x);
+      c.totalEnergy.store_unaligned(conservedLanes.data());
+      for (std::size_t j = 0; j < 3; ++j) c.angularMomentum_N(static_cast<Eigen::Index>(j)).store_unaligned(conservedLanes.data() + (j + 1) * W);
+    }
     for (std::size_t l = 0; l < count; ++l) {
-      job.sink->output(worker, first + l, k, laneStates() + l, inputLanes.data() + l, W, failedStep[l] == 0);
+      job.sink->output(worker, first + l, k, laneStates() + l, inputLanes.data() + l, W, failedStep[l] == 0,
+                       job.drifts ? conservedLanes.data() + l : nullptr);
     }
   };
   // The energy balance's terms (job.stages), in the lanes: the loads' powers at every stage (ws's

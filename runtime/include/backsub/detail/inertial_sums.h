@@ -1,8 +1,8 @@
 #pragma once
 // The first pass of diagnostics() for any scalar type: every body's mass properties and its
 // energy and momenta with inertial velocities, then the center of mass, the gravity potential, the
-// total energy and H_N. One formula for diagnostics() and conservedQuantities() in double and for
-// the batch rollout's lanes (one instance per lane, runtime/src/simd/kernel_impl.h).
+// total energy and H_N. One formula for diagnostics() in double and for the batch rollout's lanes
+// (one instance per lane, runtime/src/simd/kernel_impl.h: its drift summaries at every output).
 
 #include <Eigen/Core>
 #include <type_traits>
