@@ -7,7 +7,7 @@ summaries: what a task does) and the bare batch_rollout of the pre-built systems
 the file's 10,000) measured the same way, against the bare rollout with the metrics (no histories:
 a campaign without retain.every keeps none) on one thread in one process (SAMPLE runs, default 512, scaled to RUNS on two cores; and on two
 threads, scaled to RUNS: the floor with both cores busy): what a task
-does on one thread (compute_batch), the campaign on its own LocalCluster (one worker, tasks on two threads), and the whole
+does on one thread (compute_batch), the campaign on a running 2-worker LocalCluster, and the whole
 command (`python3 -m backsub campaign FILE --out DIR --workers 2 --report`, cluster, plots and
 report included). Wall and CPU seconds (this process, the workers, the command's children) and the
 load average before each. Usage: ... campaign_overhead.py --closed-loop [RUNS] [SAMPLE]
@@ -28,8 +28,12 @@ import time
 from distributed import LocalCluster
 
 from backsub import _core
-from backsub._campaign_run import compute_batch, run_campaign, split_runs, worker_document
+from backsub._campaign_run import compute_batch, local_cluster, run_campaign, split_runs, worker_document
 from backsub.campaign import Campaign
+
+
+def _cpu_of(processes):
+    return sum(sum(p.cpu_times()[:2]) for p in processes)
 
 
 def _closed_loop_doc():
@@ -61,6 +65,7 @@ def _end_to_end(doc):
 
 
 def closed_loop(args):
+    import psutil
     end_to_end = "--no-end-to-end" not in args
     args = [a for a in args if a != "--no-end-to-end"]
     doc = _closed_loop_doc()
@@ -102,12 +107,14 @@ def closed_loop(args):
     out["floor_2_cores_s"] = round(floor_wall, 2)
     out["task_overhead"] = round(out["task_1_thread"]["wall_s"] / rollout["wall_s"] - 1, 4)
     out["metrics_overhead"] = round(rollout["cpu_s"] / out["rollout_bare_1_thread"]["cpu_s"] - 1, 4)
-    # The campaign's own LocalCluster (its one worker, every task on two threads), started inside.
-    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cluster = timed("cluster_startup", lambda: local_cluster(2))
+    workers = psutil.Process().children(recursive=True)
+    w0 = _cpu_of(workers)
     with tempfile.TemporaryDirectory() as folder:
-        timed("campaign_2_workers", lambda: run_campaign(c, folder, workers=2, progress=False))
-    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    out["campaign_2_workers"]["worker_cpu_s"] = round(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime, 3)
+        timed("campaign_2_workers", lambda: run_campaign(c, folder, scheduler=cluster.scheduler_address,
+                                                           progress=False))
+    out["campaign_2_workers"]["worker_cpu_s"] = round(_cpu_of(workers) - w0, 3)
+    cluster.close()
     camp = out["campaign_2_workers"]
     out["campaign_overhead"] = round(camp["wall_s"] / floor_wall - 1, 4)
     out["campaign_cpu_overhead"] = round((camp["cpu_s"] + camp["worker_cpu_s"]) / floor_cpu - 1, 4)

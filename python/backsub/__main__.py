@@ -22,9 +22,9 @@ def main(argv=None):
     camp.add_argument("campaign", help="campaign file (docs/campaign-format.md)")
     camp.add_argument("--out", required=True, help="results directory (created; resumed if present)")
     camp.add_argument("--scheduler", help="address of a running Dask scheduler (default: a LocalCluster)")
-    camp.add_argument("--workers", type=int, help="cores of the LocalCluster's worker, its batches' threads "
-                                                  "(default: every core; 0: in this process, without Dask)")
-    camp.add_argument("--batch-size", type=int, help="runs per task at most (default: the campaign's batch_size)")
+    camp.add_argument("--workers", type=int, help="LocalCluster worker processes (default: every core; "
+                                                  "0: in this process, without Dask)")
+    camp.add_argument("--batch-size", type=int, help="runs per task (default: the campaign's batch_size)")
     camp.add_argument("--no-progress", action="store_true", help="no progress bar")
     camp.add_argument("--report", action="store_true",
                       help="print the requirements table (pass fraction, 95 %% interval, worst runs); "

@@ -32,9 +32,8 @@ def _worker_campaign(worker_doc_text):
 
 
 def compute_batch(worker_doc_text, runs, threads=1):
-    """The summaries of `runs` (a list of run indices): a dict of NumPy arrays. `threads`: the
-    batch rollout's (the local cluster's: local_shape; a user's Dask worker, a thread per task:
-    one); the bits do not depend on it."""
+    """The summaries of `runs` (a list of run indices): a dict of NumPy arrays. One thread: a
+    Dask worker process is one core."""
     c = _worker_campaign(worker_doc_text)
     systems, drawn = zip(*(c.system(r) for r in runs))
     try:
@@ -327,44 +326,33 @@ def _cluster_config():
     return {**_QUIET_CLUSTER, "distributed.nanny.pre-spawn-environ": env}
 
 
-def local_shape(cores):
-    """(tasks at once, threads per task) of the campaign's LocalCluster on `cores` cores: each task
-    runs its batch rollout on up to 8 threads, which take the batch's lane groups as they go (the
-    cores finish a batch together even when one is slower: this VM's two vCPUs differ by 28 %), and
-    twice as many threads as cores are busy, so that one task's Python (its scenario builds and
-    summaries) runs while another's rollout keeps the cores (docs/benchmarks.md)."""
-    threads = max(1, min(cores, 8))
-    return max(2, -(-2 * cores // threads)), threads
-
-
-def local_cluster(cores):
-    """The campaign's LocalCluster on `cores` cores: one worker process, local_shape(cores)[0]
-    threads, every socket on 127.0.0.1: Dask 2022.12 binds the scheduler's HTTP server (even with
-    the dashboard off) and each worker's to every interface unless given an address. Its monitoring
-    callbacks are slowed and its worker keeps glibc's own trimming (_cluster_config); a scheduler
-    the user gives keeps its own settings."""
+def local_cluster(workers):
+    """A LocalCluster of `workers` processes, one thread each, every socket on 127.0.0.1: Dask
+    2022.12 binds the scheduler's HTTP server (even with the dashboard off) and each worker's to
+    every interface unless given an address. Its monitoring callbacks are slowed and its workers
+    keep glibc's own trimming (_cluster_config); a scheduler the user gives keeps its own settings."""
     import dask
     from distributed import LocalCluster
-    with dask.config.set(_cluster_config()):  # read when the scheduler, nanny and worker start
-        return LocalCluster(n_workers=1, threads_per_worker=local_shape(cores)[0], processes=True,
-                            host="127.0.0.1", dashboard_address=None,
+    with dask.config.set(_cluster_config()):  # read when the scheduler, nannies and workers start
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                            dashboard_address=None,
                             scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
                             worker_dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
 
 
 class _ClusterStart:
-    """local_cluster(cores) started on a thread: its worker process starts (imports, handshakes) while
+    """local_cluster(workers) started on a thread: its processes start (imports, handshakes) while
     this one checks every run's scenario (Campaign.check_runs), instead of one after the other."""
 
-    def __init__(self, cores):
+    def __init__(self, workers):
         self.cluster, self._error = None, None
-        self._thread = threading.Thread(target=self._start, args=(cores,), name="backsub cluster start",
+        self._thread = threading.Thread(target=self._start, args=(workers,), name="backsub cluster start",
                                         daemon=True)
         self._thread.start()
 
-    def _start(self, cores):
+    def _start(self, workers):
         try:
-            self.cluster = local_cluster(cores)
+            self.cluster = local_cluster(workers)
         except BaseException as e:  # raised where the cluster is wanted
             self._error = e
 
@@ -448,12 +436,8 @@ def _run(c, store, out, scheduler, workers, batch_size, progress, start=None, me
             cluster = client_of = local_cluster(workers or os.cpu_count() or 1)
         client = Client(scheduler or client_of)
         try:
-            # The local cluster's tasks run on several threads each (local_shape); a user's
-            # workers, a thread per task, on one.
-            threads = local_shape(workers or os.cpu_count() or 1)[1] if scheduler is None else 1
             slots = sum(w["nthreads"] for w in client.scheduler_info()["workers"].values())
-            futures = [client.submit(compute_batch, doc, runs, threads, pure=False)
-                       for runs in split_runs(todo, b, slots)]
+            futures = [client.submit(compute_batch, doc, runs, pure=False) for runs in split_runs(todo, b, slots)]
             if meanwhile is not None:
                 threading.Thread(target=meanwhile, name="backsub meanwhile", daemon=True).start()
             for future in as_completed(futures):

@@ -10,7 +10,7 @@ import xarray as xr
 from scipy.spatial.transform import Rotation
 
 from backsub import InputError, _core
-from backsub._campaign_run import compute_batch, local_shape, run_campaign, split_runs, worker_document
+from backsub._campaign_run import compute_batch, run_campaign, split_runs, worker_document
 from backsub.campaign import Campaign, _get, dcm_to_mrp, flatten, mrp_to_dcm
 from conftest import run_cli, write_json
 
@@ -186,13 +186,9 @@ def test_two_worker_local_cluster_equals_the_serial_run(tmp_path):
     whole = compute_batch(worker_document(c), list(range(12)))
     assert np.array_equal(whole["final_state"], serial.final_state.values)
     assert_same(xr.load_dataset(tmp_path / "dask" / "results.nc"), serial)
-    # 12 runs in batches of at most 5, two tasks at once on two cores (local_shape): 4 of 3, not 5, 5 and 2.
+    # 12 runs in batches of at most 5 on two workers: 4 of 3, not 5, 5 and 2.
     manifest = json.load(open(tmp_path / "dask" / "manifest.json"))
     assert sorted(len(p["runs"]) for p in manifest["pieces"]) == [3, 3, 3, 3]
-    assert local_shape(2) == (2, 2)
-    for cores in (1, 3, 8, 16, 64):  # up to 8 threads a task, two threads a core
-        tasks, threads = local_shape(cores)
-        assert threads == min(cores, 8) and tasks >= 2 and tasks * threads >= 2 * cores
 
 
 def test_runs_are_split_evenly_into_a_multiple_of_the_workers():

@@ -62,14 +62,14 @@ def test_a_local_cluster_campaign_listens_on_loopback_only(tmp_path):
                           "--no-progress", "--workers", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
         proc, seen, deadline = psutil.Process(p.pid), [], time.monotonic() + 60
-        while time.monotonic() < deadline:  # until the scheduler (this process) and the worker listen
+        while time.monotonic() < deadline:  # until the scheduler and both workers listen
             tree = [p.pid] + [c.pid for c in proc.children(recursive=True)]
             seen = listening(tree)
-            if len({pid for _, _, pid in seen}) >= 2:
+            if len({pid for _, _, pid in seen}) >= 3:
                 break
             assert p.poll() is None, p.stderr.read()
             time.sleep(0.1)
-        assert len({pid for _, _, pid in seen}) >= 2, seen
+        assert len({pid for _, _, pid in seen}) >= 3, seen
         exposed = [s for s in seen if not s[0].startswith(LOOPBACK)]
         assert exposed == [], exposed
     finally:
