@@ -233,9 +233,9 @@ py::dict batchRollout(const std::vector<std::shared_ptr<System>>& systems, unsig
 std::shared_ptr<System> withOverrides(const System& s, const std::string& overrides, const std::string& where) {
   if (!s.document) s.document = std::make_shared<const Json>(Json::parse(scenarioToJson(s.scenario)));
   const std::shared_ptr<const Json> nominal = s.document;  // written above with the GIL held only
-  // The parse, validation and build touch no Python object: without the GIL, a thread of this
-  // process (a LocalCluster's event loop starting its workers) runs meanwhile; with it, a campaign's
-  // check of every run held that start up from 1.5 s to 4.3 s.
+  // The parse, validation and build touch no Python object: other threads of this process (a
+  // LocalCluster's event loop) run meanwhile. A campaign's start-up did not get measurably faster
+  // for it: the check and the workers' imports are CPU-bound on two cores (docs/benchmarks.md).
   py::gil_scoped_release release;
   const Json o = backsub::detail::parseDocument(overrides, where + ": overrides");
   const Json doc = detail::applyOverrides(*nominal, o, where);
