@@ -75,8 +75,9 @@ class ArraySink : public detail::BatchSink {
   }
   // Some metric needs the loads' powers at the RK4 stages (the same requests for every instance).
   bool stages() const { return !metrics_.empty() && metrics_.front().needsStages(); }
-  // The drifts without the diagnostics' histories: the kernel hands output() the conserved quantities.
-  bool laneDrifts() const { return !initial_.empty() && !out_.diagnostics; }
+  // The drifts: the kernel hands output() the conserved quantities from the lanes, with or without
+  // the diagnostics' histories, so that a drift does not depend on what else a batch keeps.
+  bool laneDrifts() const { return !initial_.empty(); }
 
   void output(unsigned worker, std::size_t instance, std::size_t k, const double* x, const double* u,
               std::size_t stride, bool alive, const double* conserved) override {
@@ -97,18 +98,16 @@ class ArraySink : public detail::BatchSink {
         peak[i] = k == 0 ? a : std::max(peak[i], a);
       }
     }
-    const bool drifts = !initial_.empty();
     if (out_.diagnostics) {
       double* d = out_.diagnostics + row * BatchShape::kDiagnostics;
-      if (!alive) {
+      if (alive) {
+        const auto columns = diagnosticColumns(diagnostics(model_.instance(instance), s));
+        std::copy(columns.begin(), columns.end(), d);
+      } else {
         std::fill(d, d + BatchShape::kDiagnostics, kNaN);
-        return;
       }
-      const Diagnostics diag = diagnostics(model_.instance(instance), s);
-      const auto columns = diagnosticColumns(diag);
-      std::copy(columns.begin(), columns.end(), d);
-      if (drifts) addDrift(instance, k, {diag.totalEnergy, diag.angularMomentum_N});
-    } else if (drifts && alive) {  // the drifts alone: diagnostics()' first pass, from the lanes
+    }
+    if (!initial_.empty() && alive) {  // diagnostics()' first pass, from the lanes
       addDrift(instance, k, {conserved[0], Vec3(conserved[stride], conserved[2 * stride], conserved[3 * stride])});
     }
   }

@@ -77,8 +77,10 @@ def test_the_rollouts_summaries_are_those_of_its_histories(scenario, overrides):
     nominal = _core.with_overrides(_core.System.load(path), '{"simulation.duration": 3, "simulation.output_every": 10}',
                                    "test")
     systems = [_core.with_overrides(nominal, json.dumps(o), f"instances[{i}]") for i, o in enumerate(overrides)]
-    full = _core.batch_rollout(systems, histories=True)
+    full = _core.batch_rollout(systems, histories=True, summaries=True)
     alone = _core.batch_rollout(systems, histories=False, summaries=True)
+    for key in ("peak_abs_states", "energy_drift", "momentum_drift"):  # whatever else the batch keeps
+        assert np.array_equal(full[key], alone[key]), key
     assert "states" not in alone and "diagnostics" not in alone
     x, d = full["states"], full["diagnostics"]
     names = _core.diagnostic_names()
