@@ -151,22 +151,18 @@ class Dispersion:
     def _scaled(self, x0, z, size):
         return x0 * (1 + size * z) if self.relative else x0 + size * z
 
-    def _scale(self, rng, x0, size):
-        return self._scaled(x0, self._variates(rng, np.shape(x0)), size)
-
     def _random_rotation(self, rng, bound):
         axis = rng.standard_normal(3)
         axis /= np.linalg.norm(axis)  # uniform on the sphere
         return _axis_angle(axis, rng.uniform(0.0, bound))
 
     def _one(self, rng, x0):
-        if self.dist in ("normal", "uniform"):
-            return self._scale(rng, x0, getattr(self, self.size))
+        """An inertia or rotation dispersion's value for one path (draw handles the others)."""
         if self.dist == "inertia":
             # Symmetric by construction: principal moments dispersed, principal axes rotated.
             moments, axes = np.linalg.eigh(x0)
             r = self._random_rotation(rng, self.angle) @ axes
-            m = self._scale(rng, moments, self.sigma)
+            m = self._scaled(moments, self._variates(rng, moments.shape), self.sigma)
             return 0.5 * ((r * m) @ r.T + ((r * m) @ r.T).T)
         delta = self._random_rotation(rng, self.angle)
         if x0.shape == (3,):  # an MRP: rotate the attitude, stay on the short set

@@ -75,9 +75,9 @@ class ArraySink : public detail::BatchSink {
   }
   // Some metric needs the loads' powers at the RK4 stages (the same requests for every instance).
   bool stages() const { return !metrics_.empty() && metrics_.front().needsStages(); }
-  // The drifts: the kernel hands output() the conserved quantities from the lanes, with or without
-  // the diagnostics' histories, so that a drift does not depend on what else a batch keeps.
-  bool laneDrifts() const { return !initial_.empty(); }
+  // Whether the kernel hands output() the conserved quantities (from the lanes, with or without the
+  // diagnostics' histories, so that a drift does not depend on what else a batch keeps).
+  bool drifts() const { return !initial_.empty(); }
 
   void output(unsigned worker, std::size_t instance, std::size_t k, const double* x, const double* u,
               std::size_t stride, bool alive, const double* conserved) override {
@@ -107,7 +107,7 @@ class ArraySink : public detail::BatchSink {
         std::fill(d, d + BatchShape::kDiagnostics, kNaN);
       }
     }
-    if (!initial_.empty() && alive) {  // diagnostics()' first pass, from the lanes
+    if (conserved != nullptr && alive) {  // diagnostics()' first pass, from the lanes
       addDrift(instance, k, {conserved[0], Vec3(conserved[stride], conserved[2 * stride], conserved[3 * stride])});
     }
   }
@@ -379,7 +379,7 @@ BatchStats batchRollout(const BatchModel& model, const BatchSettings& settings, 
   job.control = controllers.any() ? &controllers : nullptr;
   job.stepwise = !settings.metrics.empty();
   job.stages = sink.stages();
-  job.drifts = sink.laneDrifts();
+  job.drifts = sink.drifts();
   job.nextGroup = &nextGroup;
   job.stopped = &stopped;
   const auto run = detail::kernelsFor(stats.simd).runBatchGroups;
