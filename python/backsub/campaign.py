@@ -270,12 +270,18 @@ class Campaign:
         return [m.request for m in self.metrics.values()]
 
     def check_runs(self):
-        """Builds every run's scenario once before the first run when a controller field is
+        """Checks every run's controller once before the first run when a controller field is
         dispersed: a drawn period that is not a whole number of steps (or any other invalid
-        controller) is refused naming the run and the field, not hours into the campaign."""
-        if self.checks_runs():
-            for r in range(self.runs):
-                self.system(r)
+        controller) is refused naming the run and the field, not hours into the campaign. Only the
+        control section is read and checked (`_core.check_control_overrides`, with_overrides' own
+        checks of it, no System built); the rest of a run's scenario is checked where its batch
+        builds it."""
+        if not self.checks_runs():
+            return
+        control = {p for p in self.draw(0) if _section(p, "dispersions") == "control"}
+        for r in range(self.runs):
+            self._first_valid(r, lambda values, where: _core.check_control_overrides(
+                self.base, _overrides({p: v for p, v in values.items() if p in control}), where))
 
     def checks_runs(self):
         """Whether check_runs builds every run (a controller field is dispersed)."""
@@ -298,16 +304,25 @@ class Campaign:
     def system(self, run):
         """(System, drawn values) of a run: InputError naming the run and the field when invalid,
         or a redraw (attempt 1, 2, ...) when on_invalid is "redraw"."""
+        return self._first_valid(run, lambda values, where: _core.with_overrides(self.base, _overrides(values), where))
+
+    def _first_valid(self, run, build):
+        """(build(values, "runs[<run>]"), values) for the run's first draw that build accepts
+        (on_invalid "redraw"), or its InputError."""
         for attempt in range(_MAX_REDRAWS if self.on_invalid == "redraw" else 1):
             values = self.draw(run, attempt)
             try:
-                overrides = json.dumps({p: np.asarray(v).tolist() for p, v in values.items()})
-                return _core.with_overrides(self.base, overrides, f"runs[{run}]"), values
+                return build(values, f"runs[{run}]"), values
             except InputError as e:
                 if self.on_invalid == "error":
                     raise
                 last = e
         raise InputError(f"{last} (still invalid after {_MAX_REDRAWS} draws)")
+
+
+def _overrides(values):
+    """Drawn values as with_overrides' JSON text of field paths."""
+    return json.dumps({p: np.asarray(v).tolist() for p, v in values.items()})
 
 
 def run(campaign, out, scheduler=None, workers=None, batch_size=None, progress=False):

@@ -240,7 +240,29 @@ std::shared_ptr<System> withOverrides(const System& s, const std::string& overri
   const Json o = backsub::detail::parseDocument(overrides, where + ": overrides");
   const Json doc = detail::applyOverrides(*nominal, o, where);
   try {
-    return std::make_shared<System>(detail::parseScenarioDocument(doc, where));
+    auto [scenario, model] = detail::parseScenarioAndModel(doc, where);
+    return std::make_shared<System>(std::move(scenario), std::move(model));
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+}
+
+// with_overrides' checks of the control section alone, for overrides of control fields only: the
+// nominal control section with them applied, read into a copy of the scenario and checked against
+// the system's model (detail::validateControl), the same messages; no System is built. A campaign
+// whose controller is dispersed checks every run so before the first starts.
+void checkControlOverrides(const System& s, const std::string& overrides, const std::string& where) {
+  if (!s.document) s.document = std::make_shared<const Json>(Json::parse(scenarioToJson(s.scenario)));
+  const std::shared_ptr<const Json> nominal = s.document;
+  py::gil_scoped_release release;
+  const Json o = backsub::detail::parseDocument(overrides, where + ": overrides");
+  Json section = Json::object();
+  if (const auto c = nominal->find("control"); c != nominal->end()) section["control"] = *c;
+  const Json doc = detail::applyOverrides(section, o, where);
+  Scenario scenario = s.scenario;
+  try {
+    if (const auto c = doc.find("control"); c != doc.end()) detail::readSectionFields(*c, "control", &scenario);
+    detail::validateControl(scenario, *s.model);
   } catch (const InputError& e) {
     throw InputError(where + ": " + e.what());
   }
@@ -331,6 +353,10 @@ void bindBatch(py::module_& m) {
   int lanes = 1;
   for (SimdTarget t : simdTargets()) lanes = std::max(lanes, simdLanes(t));
   m.attr("BATCH_LANES_MAX") = lanes;
+  m.def("check_control_overrides", &checkControlOverrides, py::arg("system"), py::arg("overrides"),
+        py::arg("where"),
+        "Raises InputError as with_overrides(system, overrides, where) would for its control section, "
+        "where `overrides` (JSON text) sets control fields only; builds no System.");
   m.def("with_overrides", &withOverrides, py::arg("system"), py::arg("overrides"), py::arg("where"),
         "A new System: `system`'s scenario with overrides (JSON text: an object of field paths, "
         "as `backsub batch --overrides`) applied and validated; InputError messages start with `where`.");

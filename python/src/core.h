@@ -27,6 +27,7 @@ struct System {
   mutable std::shared_ptr<const nlohmann::json> document;
 
   explicit System(Scenario s) : scenario(std::move(s)), model(std::make_shared<Model>(buildModel(scenario))) {}
+  System(Scenario s, Model m) : scenario(std::move(s)), model(std::make_shared<Model>(std::move(m))) {}
 };
 
 // The SIMD target of back-substitution and of batch_rollout() without simd=: the environment's

@@ -334,6 +334,13 @@ Scenario detail::parseScenarioDocument(const json& doc, const std::string& sourc
   return s;
 }
 
+std::pair<Scenario, Model> detail::parseScenarioAndModel(const json& doc, const std::string& source) {
+  Scenario s = readScenario(doc, source);
+  loadGainFile(&s, source);
+  Model model = validatedModel(s);
+  return {std::move(s), std::move(model)};
+}
+
 void detail::readSectionFields(const json& fields, const std::string& section, Scenario* s) {
   bool known = false;
   visitScenarioSections(*s, [&](const SectionSpec& spec, auto&& visit) {

@@ -192,6 +192,34 @@ def test_a_drawn_period_off_the_step_grid_is_refused_before_any_run(tmp_path):
     assert not os.path.exists(tmp_path / "r")  # nothing was started, not even the folder
 
 
+@pytest.mark.parametrize("overrides,refused", [
+    ({"control.period": 0.2, "control.limits[1]": 2.5, "control.K[0][3]": 650.0}, False),
+    ({"control.period": 0.105}, True),  # not a whole number of RK4 steps
+    ({"control.period": -0.1}, True),
+    ({"control.limits": [5, -1, 5]}, True),
+    ({"control.limits": [5, 5]}, True),  # one limit short of the inputs
+    ({"control.K": [[400, 0, 0, 600, 0, 0]]}, True),  # a gain of the wrong shape
+    ({"control.K[3]": [0, 0, 0, 0, 0, 0]}, True),  # no such row
+    ({"control.x_ref[2]": "a"}, True),
+])
+def test_the_check_of_every_runs_controller_refuses_what_with_overrides_refuses(overrides, refused):
+    """check_runs reads only the control section (no System built): the same verdict and the same
+    message as building the run's scenario."""
+    base, text = Campaign(slew_doc(), "c.json").base, json.dumps(overrides)
+    try:
+        _core.with_overrides(base, text, "runs[3]")
+        built = None
+    except InputError as e:
+        built = str(e)
+    assert (built is not None) == refused, built
+    if built is None:
+        _core.check_control_overrides(base, text, "runs[3]")
+    else:
+        with pytest.raises(InputError) as e:
+            _core.check_control_overrides(base, text, "runs[3]")
+        assert str(e.value) == built
+
+
 def test_a_changed_requirement_keeps_the_runs_a_changed_metric_does_not(tmp_path):
     from backsub.campaign import report
     out = str(tmp_path / "r")

@@ -34,7 +34,9 @@ void checkParamRule(const std::string& path, gen::ParamRule rule, const Value& v
 template <class Effector>
 void validateParams(const typename Effector::Params& params, const std::string& path) {
   Effector::visitParams(params, [&](const char* name, gen::ParamRule rule, const auto& value) {
-    checkParamRule(path + "." + name, rule, value);
+    // The name is spelled only for a violation: a campaign validates every run's scenario.
+    const std::string why = ruleViolation(rule, value);
+    if (!why.empty()) throw InputError(path + "." + name + ": " + why);
   });
 }
 
