@@ -201,6 +201,7 @@ class Store:
             raise InputError(f"--out: {root} is in use by another campaign (wait for it, or choose "
                              "another directory)") from None
         self._sweep()
+        self.written = {}  # the pieces this Store wrote, by file name: open_results need not read them back
         path = os.path.join(root, MANIFEST)
         self.manifest = {"format": FORMAT, "campaign": campaign.digest, "runs": campaign.runs, "pieces": []}
         if os.path.exists(path):
@@ -247,6 +248,7 @@ class Store:
         ds = to_dataset(piece, {"format": FORMAT, "campaign": self.c.digest}, self.c.metrics)
         _write_atomic(os.path.join(self.root, name), lambda tmp: ds.to_netcdf(tmp, engine="netcdf4"),
                       size=ds.nbytes)
+        self.written[name] = ds
         self.manifest["pieces"].append({"file": name, "runs": runs})
         _write_atomic(os.path.join(self.root, MANIFEST), self._write_manifest, size=4096)
 
@@ -280,11 +282,15 @@ def read_manifest(root):
     return m
 
 
-def open_results(root):
-    """Every complete piece of RESULTS as one xarray Dataset along `run`, sorted by run."""
+def open_results(root, written=None):
+    """Every complete piece of RESULTS as one xarray Dataset along `run`, sorted by run. `written`
+    (file name: Dataset, Store.written) holds pieces already in memory, used as they are instead of
+    read back (the same values, types and attributes: test_results_from_memory_equal_those_read_back)."""
     import xarray as xr
     manifest = read_manifest(root)
-    parts = [xr.load_dataset(os.path.join(root, p["file"]), engine="netcdf4") for p in manifest["pieces"]]
+    written = written or {}
+    parts = [written[p["file"]] if p["file"] in written else
+             xr.load_dataset(os.path.join(root, p["file"]), engine="netcdf4") for p in manifest["pieces"]]
     return xr.concat(parts, dim="run").sortby("run")
 
 
@@ -450,7 +456,7 @@ def _run(c, store, out, scheduler, workers, batch_size, progress, start=None, me
             if cluster is not None:
                 cluster.close()
     bar.close()
-    results = with_requirements(open_results(out), c)
+    results = with_requirements(open_results(out, store.written), c)
     # An empty name coordinate (a hub without effectors has no coordinate) comes back from the
     # pieces as an empty object array, which netCDF4 refuses to write: give it a string type.
     results = results.assign_coords({k: np.asarray(results[k].values, str) for k in

@@ -193,6 +193,25 @@ def test_two_worker_local_cluster_equals_the_serial_run(tmp_path):
     assert sorted(len(p["runs"]) for p in manifest["pieces"]) == [3, 3, 3, 3]
 
 
+def test_results_from_memory_equal_those_read_back(tmp_path):
+    """run_campaign combines the pieces it wrote from memory and reads back only those of an
+    earlier invocation: the same dataset (values, types, attributes) as reading every piece."""
+    from backsub._campaign_run import open_results, with_requirements
+    c = Campaign(campaign_doc(), "c.json")
+    out = str(tmp_path / "r")
+    partial = run_campaign(c, out, workers=0, batch_size=4, progress=False)
+    read = with_requirements(open_results(out), c)
+    assert partial.identical(read)
+    assert xr.load_dataset(os.path.join(out, "results.nc")).identical(read)
+    # Resumed with pieces of both kinds: 4 of the 12 runs' pieces read back, the rest from memory.
+    manifest = json.load(open(os.path.join(out, "manifest.json")))
+    manifest["pieces"] = manifest["pieces"][:1]
+    with open(os.path.join(out, "manifest.json"), "w") as f:
+        json.dump(manifest, f)
+    resumed = run_campaign(c, out, workers=0, batch_size=4, progress=False)
+    assert resumed.identical(read) and resumed.identical(with_requirements(open_results(out), c))
+
+
 def test_runs_are_split_evenly_into_a_multiple_of_the_workers():
     lanes = _core.BATCH_LANES_MAX
     for runs, size, slots in [(10000, 256, 2), (10000, 256, 1), (12, 5, 2), (3, 64, 2), (5, 2, 4),
