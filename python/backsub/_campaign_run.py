@@ -23,6 +23,11 @@ from ._campaign_metrics import pointing_indices
 
 FORMAT = "backsub-campaign 1"
 MANIFEST = "manifest.json"
+# The pieces completed since manifest.json was last written, one JSON object a line, appended: a
+# piece costs one line whatever the campaign's size (rewriting the whole manifest after each piece
+# cost O(pieces x runs): hours at a million runs). Folded into manifest.json when a campaign
+# starts and when it completes.
+JOURNAL = "manifest.log"
 
 
 @functools.lru_cache(maxsize=4)
@@ -187,8 +192,9 @@ _PIECE = re.compile(r"pieces/runs_\d{7,}_\d+\.nc")
 
 
 class Store:
-    """RESULTS/pieces/*.nc, one per batch, and RESULTS/manifest.json listing the complete ones.
-    Holds an exclusive lock on RESULTS/.lock while open, so that two campaigns never share a folder."""
+    """RESULTS/pieces/*.nc, one per batch, and RESULTS/manifest.json with RESULTS/manifest.log
+    listing the complete ones. Holds an exclusive lock on RESULTS/.lock while open, so that two
+    campaigns never share a folder."""
 
     def __init__(self, root, campaign):
         self.root, self.c = root, campaign
@@ -211,6 +217,7 @@ class Store:
                                  "(remove it or choose another directory)")
             self.manifest = old
             self._drop_unreadable()
+        self.fold()
 
     def _sweep(self):
         # Temporaries of a campaign that was killed; nothing else writes here while we hold the lock.
@@ -249,17 +256,59 @@ class Store:
         _write_atomic(os.path.join(self.root, name), lambda tmp: ds.to_netcdf(tmp, engine="netcdf4"),
                       size=ds.nbytes)
         self.written[name] = ds
-        self.manifest["pieces"].append({"file": name, "runs": runs})
+        entry = {"file": name, "runs": runs}
+        self._append(json.dumps(entry, separators=(",", ":")) + "\n")
+        self.manifest["pieces"].append(entry)
+
+    def _append(self, line):
+        """One line onto the journal in one write: a campaign killed or out of space mid-line
+        leaves a last line without its newline, which read_manifest ignores (that piece is
+        computed again)."""
+        data = line.encode()
+        path = os.path.join(self.root, JOURNAL)
+        try:
+            if _free_bytes(self.root) < len(data) + _FILE_OVERHEAD:
+                raise OSError(errno.ENOSPC, "no space")
+            fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+            try:
+                if os.write(fd, data) != len(data):
+                    raise OSError(errno.ENOSPC, "short write")
+            finally:
+                os.close(fd)
+        except OSError as e:
+            if e.errno == errno.ENOSPC:
+                raise DiskFullError(errno.ENOSPC, f"no space left on device writing {path}") from None
+            raise
+
+    def fold(self):
+        """manifest.json rewritten with every piece (temporary + rename), then the journal
+        removed: a kill between the two leaves pieces listed twice, which read_manifest merges."""
         _write_atomic(os.path.join(self.root, MANIFEST), self._write_manifest, size=4096)
+        try:
+            os.remove(os.path.join(self.root, JOURNAL))
+        except FileNotFoundError:
+            pass
 
     def _write_manifest(self, path):
         with open(path, "w", encoding="utf-8") as f:
-            json.dump(self.manifest, f, indent=1)
+            json.dump(self.manifest, f, separators=(",", ":"))
+
+
+def _piece_violation(p):
+    """Why `p` is not a manifest's piece entry, or None."""
+    if not isinstance(p, dict) or not isinstance(p.get("file"), str) or \
+       not isinstance(p.get("runs"), list) or \
+       not all(isinstance(r, int) and not isinstance(r, bool) for r in p["runs"]):
+        return "must be an object with a file name and a list of run indices"
+    if not _PIECE.fullmatch(p["file"]):
+        return f"file: '{p['file']}' is not a piece of this folder (pieces/runs_*.nc)"
+    return None
 
 
 def read_manifest(root):
-    """RESULTS/manifest.json, checked: InputError naming the file for anything malformed, or for a
-    piece that is not a file of RESULTS/pieces."""
+    """RESULTS/manifest.json with the pieces RESULTS/manifest.log adds, checked: InputError naming
+    the file (and the journal's line) for anything malformed, or for a piece that is not a file of
+    RESULTS/pieces. A piece listed twice (a kill while the journal was folded) counts once."""
     path = os.path.join(root, MANIFEST)
     m = read_json(path)
     bad = None
@@ -269,17 +318,40 @@ def read_manifest(root):
         bad = "campaign must be a string and pieces an array"
     else:
         for k, p in enumerate(m["pieces"]):
-            if not isinstance(p, dict) or not isinstance(p.get("file"), str) or \
-               not isinstance(p.get("runs"), list) or \
-               not all(isinstance(r, int) and not isinstance(r, bool) for r in p["runs"]):
-                bad = f"pieces[{k}]: must be an object with a file name and a list of run indices"
-            elif not _PIECE.fullmatch(p["file"]):
-                bad = f"pieces[{k}].file: '{p['file']}' is not a piece of this folder (pieces/runs_*.nc)"
-            if bad:
+            why = _piece_violation(p)
+            if why:
+                bad = f"pieces[{k}]" + ("." if why.startswith("file:") else ": ") + why
                 break
     if bad:
         raise InputError(f"{path}: {bad}")
+    listed = {p["file"] for p in m["pieces"]}
+    for p in _journal(root):
+        if p["file"] not in listed:
+            m["pieces"].append(p)
+            listed.add(p["file"])
     return m
+
+
+def _journal(root):
+    """The journal's entries; a last line without its newline (a write cut short) is left out."""
+    path = os.path.join(root, JOURNAL)
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except FileNotFoundError:
+        return []
+    lines = data.split(b"\n")[:-1]  # the text after the last newline is incomplete, or empty
+    out = []
+    for k, line in enumerate(lines, 1):
+        try:
+            p = json.loads(line)
+        except (ValueError, UnicodeDecodeError):
+            p = None
+        why = _piece_violation(p)
+        if why:
+            raise InputError(f"{path}: line {k}: {why}")
+        out.append(p)
+    return out
 
 
 def open_results(root, written=None):
@@ -456,6 +528,7 @@ def _run(c, store, out, scheduler, workers, batch_size, progress, start=None, me
             if cluster is not None:
                 cluster.close()
     bar.close()
+    store.fold()
     results = with_requirements(open_results(out, store.written), c)
     # An empty name coordinate (a hub without effectors has no coordinate) comes back from the
     # pieces as an empty object array, which netCDF4 refuses to write: give it a string type.

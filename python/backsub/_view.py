@@ -4,7 +4,6 @@ RESULTS, through the page writer of `backsub view`."""
 
 from __future__ import annotations
 
-import json
 import os
 
 import numpy as np
@@ -18,16 +17,14 @@ def view_campaign_run(campaign_path: str, results: str, index: int, out: str,
     size in bytes. InputError (nothing written) for an index out of range, a run not completed,
     results of another campaign, or a campaign that kept no histories (retain.every = 0)."""
     from .campaign import load_campaign
-    from ._campaign_run import MANIFEST, open_results
+    from ._campaign_run import open_results, read_manifest
     c = load_campaign(campaign_path)
     if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < c.runs:
         raise _core.InputError(f"--index: {index} is not a run of {campaign_path} "
                                f"(it has {c.runs} runs, 0 to {c.runs - 1})")
-    manifest_path = os.path.join(results, MANIFEST)
     try:
-        with open(manifest_path, encoding="utf-8") as f:
-            manifest = json.load(f)
-    except (OSError, json.JSONDecodeError) as e:
+        manifest = read_manifest(results)
+    except (OSError, _core.InputError) as e:
         raise _core.InputError(f"--campaign: {results} is not a campaign's results ({e})") from None
     if manifest.get("campaign") != c.digest:
         raise _core.InputError(f"--campaign: {results} holds the results of another campaign "

@@ -13,6 +13,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from backsub import InputError
+from backsub._campaign_run import read_manifest
 from test_campaign import DEFAULT, assert_same
 from conftest import write_json
 
@@ -53,9 +55,8 @@ def campaign(path, out, *args):
 
 def pieces(out):
     try:
-        with open(os.path.join(out, "manifest.json")) as f:
-            return len(json.load(f)["pieces"])
-    except (OSError, ValueError):
+        return len(read_manifest(str(out))["pieces"])
+    except (OSError, ValueError, InputError):  # not yet written
         return 0
 
 
@@ -111,8 +112,6 @@ def test_a_killed_campaign_resumes_where_it_stopped(tmp_path, reference):
     assert not os.path.exists(out / "results.nc")
     # Resumed with another batch size: the completed runs are kept, the rest computed.
     subprocess.run(campaign(path, out, "--workers", "0", "--batch-size", "3"), check=True, timeout=300)
-    with open(out / "manifest.json") as f:
-        manifest = json.load(f)
-    runs = sorted(r for p in manifest["pieces"] for r in p["runs"])
+    runs = sorted(r for p in read_manifest(str(out))["pieces"] for r in p["runs"])
     assert runs == list(range(24))  # each exactly once
     assert_same(xr.load_dataset(out / "results.nc"), ref)

@@ -14,6 +14,7 @@ import psutil
 import pytest
 import xarray as xr
 
+from backsub._campaign_run import read_manifest
 from test_campaign import DEFAULT, assert_same
 from conftest import write_json
 
@@ -200,6 +201,66 @@ def test_a_missing_or_truncated_piece_is_computed_again(finished):
     assert_same(xr.load_dataset(ref / "results.nc"), expected)
 
 
+def _killed_midway(ref, listed, journaled, cut):
+    """ref as a campaign killed after `listed` pieces in manifest.json and `journaled` more in the
+    journal, the next one's journal line cut short by the kill when `cut`."""
+    from backsub._campaign_run import JOURNAL
+    manifest = json.loads((ref / "manifest.json").read_text())
+    pieces = manifest["pieces"]
+    lines = [json.dumps(p) + "\n" for p in pieces[listed:listed + journaled]]
+    if cut:
+        lines.append(json.dumps(pieces[listed + journaled])[:20])
+    manifest["pieces"] = pieces[:listed]
+    (ref / "manifest.json").write_text(json.dumps(manifest))
+    (ref / JOURNAL).write_text("".join(lines))
+    os.remove(ref / "results.nc")
+    return pieces
+
+
+def test_each_piece_appends_one_journal_line_and_the_manifest_is_folded_at_the_end(tmp_path, monkeypatch):
+    from backsub._campaign_run import JOURNAL, Store, read_manifest, run_campaign
+    from backsub.campaign import Campaign
+    seen, add = [], Store.add
+
+    def recording(self, piece):
+        add(self, piece)
+        journal = (tmp_path / "r" / JOURNAL).read_text()
+        seen.append(((tmp_path / "r" / "manifest.json").read_text(), journal.count("\n")))
+
+    monkeypatch.setattr(Store, "add", recording)
+    run_campaign(Campaign(doc(), "c.json"), str(tmp_path / "r"), workers=0, progress=False)
+    # 8 runs in batches of 2: manifest.json as the campaign began it (no piece), one line a piece.
+    assert [n for _, n in seen] == [1, 2, 3, 4]
+    assert len({m for m, _ in seen}) == 1 and json.loads(seen[0][0])["pieces"] == []
+    assert not (tmp_path / "r" / JOURNAL).exists()
+    folded = json.loads((tmp_path / "r" / "manifest.json").read_text())
+    assert sorted(r for p in folded["pieces"] for r in p["runs"]) == list(range(8))
+    assert read_manifest(str(tmp_path / "r")) == folded
+
+
+@pytest.mark.parametrize("cut", [False, True], ids=["whole-lines", "last-line-cut"])
+def test_a_campaign_killed_with_a_journal_resumes_from_it(finished, cut):
+    from backsub._campaign_run import JOURNAL, read_manifest
+    path, ref, expected = finished
+    pieces = _killed_midway(ref, 1, 2, cut)
+    assert len(read_manifest(str(ref))["pieces"]) == 3  # a cut line is not a piece
+    p = campaign(path, ref, "--workers", "0")
+    assert p.returncode == 0 and p.stderr == "", p.stderr
+    assert not (ref / JOURNAL).exists()
+    runs = sorted(r for q in read_manifest(str(ref))["pieces"] for r in q["runs"])
+    assert runs == sorted(r for q in pieces for r in q["runs"])  # each once
+    assert_same(xr.load_dataset(ref / "results.nc"), expected)
+
+
+def test_a_malformed_journal_line_is_refused_naming_it(finished):
+    from backsub._campaign_run import JOURNAL
+    path, ref, _ = finished
+    _killed_midway(ref, 1, 2, False)
+    lines = (ref / JOURNAL).read_text().splitlines(keepends=True)
+    (ref / JOURNAL).write_text(lines[0] + '{"file": "../c.json", "runs": [0]}\n' + lines[1])
+    one_line_error(campaign(path, ref, "--workers", "0"), 2, "manifest.log: line 2: file:", "not a piece")
+
+
 def test_two_campaigns_cannot_share_a_folder(finished):
     path, ref, _ = finished
     with open(ref / ".lock", "a") as lock:
@@ -218,7 +279,7 @@ def test_a_full_disk_is_one_line_and_the_campaign_resumes(tmp_path, finished):
         p = campaign(path, disk / "out", "--workers", "0")
         one_line_error(p, 1, "no space left on device writing")
         assert "Traceback" not in p.stderr
-        pieces = json.loads((disk / "out" / "manifest.json").read_text())["pieces"]
+        pieces = read_manifest(str(disk / "out"))["pieces"]
         assert 0 < len(pieces) < 4  # stopped midway, what was written kept
         subprocess.run(["mount", "-o", "remount,size=64m", str(disk)], check=True)
         p = campaign(path, disk / "out", "--workers", "0")
