@@ -25,7 +25,7 @@ FORMAT = "backsub-campaign 1"
 MANIFEST = "manifest.json"
 # The pieces completed since manifest.json was last written, one JSON object a line, appended: a
 # piece costs one line whatever the campaign's size (rewriting the whole manifest after each piece
-# cost O(pieces x runs): hours at a million runs). Folded into manifest.json when a campaign
+# wrote O(pieces x runs) bytes: about 23 GB and 16 minutes of CPU at a million runs). Folded into manifest.json when a campaign
 # starts and when it completes.
 JOURNAL = "manifest.log"
 
