@@ -131,5 +131,17 @@ def _view(args):
     return 0
 
 
+def _exit(code):
+    """Ends the process once the exit handlers have run and the streams are flushed, without
+    Python's teardown of every module: unloading NumPy, xarray, matplotlib, SciPy and Dask took
+    0.45 s at the end of each command (docs/benchmarks.md), and nothing of this process needs it
+    (its files are closed, its cluster too)."""
+    import atexit
+    atexit._run_exitfuncs()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(int(code or 0))
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    _exit(main())

@@ -440,10 +440,19 @@ class _ClusterStart:
             raise self._error
         return self.cluster
 
-    def close(self):
+    def close_soon(self):
+        """Starts closing the cluster on a thread (its workers' shutdown is mostly waiting: 0.23 s
+        of the end), so that the results are combined and written meanwhile; close() waits for it."""
         self._thread.join()
+        self._thread = threading.Thread(target=self.close, name="backsub cluster close", daemon=True)
+        self._thread.start()
+
+    def close(self):
+        if threading.current_thread() is not self._thread:
+            self._thread.join()
         if self.cluster is not None:
-            self.cluster.close()
+            cluster, self.cluster = self.cluster, None
+            cluster.close()
 
 
 def _complete(out, c):
@@ -527,6 +536,8 @@ def _run(c, store, out, scheduler, workers, batch_size, progress, start=None, me
             client.close()
             if cluster is not None:
                 cluster.close()
+            if start is not None:
+                start.close_soon()
     bar.close()
     store.fold()
     results = with_requirements(open_results(out, store.written), c)
