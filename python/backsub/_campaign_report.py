@@ -117,18 +117,28 @@ def requirements_table(ds, metrics):
     return "\n".join(lines)
 
 
-def _most_explaining(ds, values):
+def _most_explaining(ds, values, ranks=None):
     """(parameter, Spearman rho) of the dispersed value whose rank correlation with `values`
     is largest in magnitude (runs without a finite value left out: a failed run, a settling time
-    that never came), or (None, nan)."""
-    from scipy.stats import spearmanr
+    that never came), or (None, nan). rho is scipy.stats.spearmanr's, computed as it does (the
+    ranks' Pearson correlation by np.corrcoef) with each parameter ranked once: `ranks` (a dict)
+    keeps them between metrics (scipy's own call per pair, its p-value included, took 0.44 s of
+    a 10,000-run campaign's end for five metrics)."""
+    from scipy.stats import rankdata
     keep = np.isfinite(values)
     best, rho = None, np.nan
+    if keep.sum() < 3 or np.ptp(values[keep]) == 0:
+        return best, rho
+    ranks = {} if ranks is None else ranks
+    key = keep.tobytes() if not keep.all() else None  # the usual case, every run finite: one key
+    ry = rankdata(values[keep])
     for j, p in enumerate(ds.parameter.values):
         x = ds.parameters.values[keep, j]
-        if keep.sum() < 3 or np.ptp(x) == 0 or np.ptp(values[keep]) == 0:
+        if np.ptp(x) == 0:
             continue
-        r = spearmanr(x, values[keep]).correlation
+        if (j, key) not in ranks:
+            ranks[(j, key)] = rankdata(x)
+        r = np.corrcoef(np.column_stack((ranks[(j, key)], ry)), rowvar=False)[1, 0]
         if np.isfinite(r) and (best is None or abs(r) > abs(rho)):
             best, rho = str(p), float(r)
     return best, rho
@@ -153,6 +163,7 @@ def plot_metrics(ds, path, metrics):
     ms = [m for m in metrics.values() if m.name in ds]
     n = len(ms) + 1
     fig, axes = plt.subplots(n, 3, figsize=(13, 2.8 * n), squeeze=False)
+    ranks = {}
     for row, m in zip(axes, ms):
         v = ds[m.name].values
         finite = np.sort(v[np.isfinite(v)])
@@ -167,7 +178,7 @@ def plot_metrics(ds, path, metrics):
             for ax in row[:2]:
                 ax.axvline(m.requirement.value, color="r", ls="--", label=f"requirement {m.requirement.text}")
             row[1].legend(fontsize=7)
-        p, rho = _most_explaining(ds, v)
+        p, rho = _most_explaining(ds, v, ranks)
         if p is None:
             row[2].text(0.5, 0.5, "no rank correlation\n(the metric or every dispersed value is constant)",
                         ha="center", va="center", transform=row[2].transAxes)

@@ -332,3 +332,25 @@ def test_energy_balance_residual_open_loop_is_the_energy_drift_of_a_tumbling_hub
     drift = np.abs(e - e[0]).max()
     assert drift > 1e-8 * e[0]  # RK4's error, far above roundoff
     assert out["metrics"][0, 0] == pytest.approx(drift, rel=1e-9)
+
+
+def test_the_most_explaining_dispersion_is_scipys_spearman_search():
+    """_most_explaining ranks each parameter once for all metrics: the same parameter and the same
+    rho, to the bit, as scipy.stats.spearmanr called pair by pair (ties, a constant column, runs
+    without a finite value)."""
+    import xarray as xr
+    from scipy.stats import spearmanr
+    from backsub._campaign_report import _most_explaining
+    rng = np.random.default_rng(4)
+    x = np.column_stack([rng.normal(size=500), np.round(rng.normal(size=500), 1), np.full(500, 2.0),
+                         rng.uniform(size=500)])
+    ds = xr.Dataset({"parameters": (("run", "parameter"), x)}, coords={"parameter": ["a", "b", "c", "d"]})
+    metrics = [x[:, 1] * 3 + rng.normal(scale=0.5, size=500), -x[:, 0] ** 3, rng.normal(size=500)]
+    metrics[0][::7] = np.nan
+    ranks = {}
+    for v in metrics:
+        keep = np.isfinite(v)
+        rhos = {p: spearmanr(x[keep, j], v[keep]).correlation for j, p in enumerate("abd")}
+        best = max(rhos, key=lambda p: abs(rhos[p]))
+        assert _most_explaining(ds, v, ranks) == (best, rhos[best])
+    assert _most_explaining(ds, np.full(500, 1.0))[0] is None  # a constant metric explains nothing
