@@ -65,6 +65,13 @@ def test_a_builtin_controller_runs_without_the_gil():
     sc = backsub.load(DEFAULT)
     law = backsub.MrpPd(50.0, 300.0, sigma_RN=(0.0, 0.0, 0.1))
     callback = lambda t, x: sc.default_inputs()  # noqa: E731  (the GIL at every sample)
+    # The sum's end is not measured after it returns: the main thread can wait there for the GIL
+    # that the callback loop then takes and gives at every sample, until that loop has ended (it
+    # did under ctest -j2). The middle of the sum, from a tenth of it timed first, is surely
+    # inside it: the one loop needs the GIL there and the other not.
+    t0 = time.monotonic()
+    sum(range(40_000_000))
+    middle = 10 * (time.monotonic() - t0) / 2
     ends = {}
     for name, controller in (("builtin", law), ("callback", callback)):
         started = threading.Event()
@@ -78,10 +85,10 @@ def test_a_builtin_controller_runs_without_the_gil():
         worker.start()
         started.wait()
         time.sleep(0.05)         # the worker is inside simulate (a fraction of a second), past its GIL release
+        held_from = time.monotonic()
         sum(range(400_000_000))  # seconds of one C loop with the GIL held
-        held_until = time.monotonic()
         worker.join()
-        ends[name + "_held"] = held_until
+        ends[name + "_held"] = held_from + middle
     assert ends["builtin"] < ends["builtin_held"], ends
     assert ends["callback"] > ends["callback_held"], ends
 
