@@ -25,8 +25,8 @@ FORMAT = "backsub-campaign 1"
 MANIFEST = "manifest.json"
 # The pieces completed since manifest.json was last written, one JSON object a line, appended: a
 # piece costs one line whatever the campaign's size (rewriting the whole manifest after each piece
-# wrote O(pieces x runs) bytes: about 23 GB and 16 minutes of CPU at a million runs). Folded into manifest.json when a campaign
-# starts and when it completes.
+# wrote O(pieces x runs) bytes: about 23 GB and 16 minutes of CPU at a million runs). Folded into
+# manifest.json when a campaign starts and when it completes.
 JOURNAL = "manifest.log"
 
 
@@ -169,19 +169,23 @@ def _free_bytes(folder):
     return st.f_bavail * st.f_frsize
 
 
+def _disk_full(path):
+    return DiskFullError(errno.ENOSPC, f"no space left on device writing {path}")
+
+
 def _write_atomic(path, write, size=0):
     """write(tmp) then rename onto `path`. `size` (the data's bytes) is checked against the free
     space first: HDF5 is not trusted to fail cleanly when the disk fills mid-file."""
     folder = os.path.dirname(os.path.abspath(path))
     if size and _free_bytes(folder) < 2 * size + _FILE_OVERHEAD:
-        raise DiskFullError(errno.ENOSPC, f"no space left on device writing {path}")
+        raise _disk_full(path)
     tmp = f"{path}.tmp{os.getpid()}"
     try:
         write(tmp)
         os.replace(tmp, path)
     except Exception as e:
         if isinstance(e, OSError) and e.errno == errno.ENOSPC or _free_bytes(folder) < _FILE_OVERHEAD:
-            raise DiskFullError(errno.ENOSPC, f"no space left on device writing {path}") from None
+            raise _disk_full(path) from None
         raise
     finally:
         if os.path.exists(tmp):
@@ -266,19 +270,20 @@ class Store:
         computed again)."""
         data = line.encode()
         path = os.path.join(self.root, JOURNAL)
+        if _free_bytes(self.root) < len(data) + _FILE_OVERHEAD:
+            raise _disk_full(path)
         try:
-            if _free_bytes(self.root) < len(data) + _FILE_OVERHEAD:
-                raise OSError(errno.ENOSPC, "no space")
             fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
             try:
-                if os.write(fd, data) != len(data):
-                    raise OSError(errno.ENOSPC, "short write")
+                written = os.write(fd, data)
             finally:
                 os.close(fd)
         except OSError as e:
             if e.errno == errno.ENOSPC:
-                raise DiskFullError(errno.ENOSPC, f"no space left on device writing {path}") from None
+                raise _disk_full(path) from None
             raise
+        if written != len(data):
+            raise _disk_full(path)
 
     def fold(self):
         """manifest.json rewritten with every piece (temporary + rename), then the journal
@@ -295,13 +300,14 @@ class Store:
 
 
 def _piece_violation(p):
-    """Why `p` is not a manifest's piece entry, or None."""
+    """(the member at fault or None for the whole entry, why) when `p` is not a manifest's piece
+    entry, else None."""
     if not isinstance(p, dict) or not isinstance(p.get("file"), str) or \
        not isinstance(p.get("runs"), list) or \
        not all(isinstance(r, int) and not isinstance(r, bool) for r in p["runs"]):
-        return "must be an object with a file name and a list of run indices"
+        return None, "must be an object with a file name and a list of run indices"
     if not _PIECE.fullmatch(p["file"]):
-        return f"file: '{p['file']}' is not a piece of this folder (pieces/runs_*.nc)"
+        return "file", f"'{p['file']}' is not a piece of this folder (pieces/runs_*.nc)"
     return None
 
 
@@ -318,9 +324,10 @@ def read_manifest(root):
         bad = "campaign must be a string and pieces an array"
     else:
         for k, p in enumerate(m["pieces"]):
-            why = _piece_violation(p)
-            if why:
-                bad = f"pieces[{k}]" + ("." if why.startswith("file:") else ": ") + why
+            violation = _piece_violation(p)
+            if violation:
+                member, why = violation
+                bad = f"pieces[{k}]{'.' + member if member else ''}: {why}"
                 break
     if bad:
         raise InputError(f"{path}: {bad}")
@@ -347,9 +354,10 @@ def _journal(root):
             p = json.loads(line)
         except (ValueError, UnicodeDecodeError):
             p = None
-        why = _piece_violation(p)
-        if why:
-            raise InputError(f"{path}: line {k}: {why}")
+        violation = _piece_violation(p)
+        if violation:
+            member, why = violation
+            raise InputError(f"{path}: line {k}: {member + ': ' if member else ''}{why}")
         out.append(p)
     return out
 
@@ -444,12 +452,14 @@ class _ClusterStart:
         """Starts closing the cluster on a thread (its workers' shutdown is mostly waiting: 0.23 s
         of the end), so that the results are combined and written meanwhile; close() waits for it."""
         self._thread.join()
-        self._thread = threading.Thread(target=self.close, name="backsub cluster close", daemon=True)
+        self._thread = threading.Thread(target=self._close_cluster, name="backsub cluster close", daemon=True)
         self._thread.start()
 
     def close(self):
-        if threading.current_thread() is not self._thread:
-            self._thread.join()
+        self._thread.join()
+        self._close_cluster()
+
+    def _close_cluster(self):
         if self.cluster is not None:
             cluster, self.cluster = self.cluster, None
             cluster.close()

@@ -230,9 +230,15 @@ py::dict batchRollout(const std::vector<std::shared_ptr<System>>& systems, unsig
   return out;
 }
 
-std::shared_ptr<System> withOverrides(const System& s, const std::string& overrides, const std::string& where) {
+// The system's scenario as a document, made on first use and kept (System::document), with the GIL
+// held: nothing else writes it; the caller keeps its own shared_ptr copy once the GIL is released.
+std::shared_ptr<const Json> nominalDocument(const System& s) {
   if (!s.document) s.document = std::make_shared<const Json>(Json::parse(scenarioToJson(s.scenario)));
-  const std::shared_ptr<const Json> nominal = s.document;  // written above with the GIL held only
+  return s.document;
+}
+
+std::shared_ptr<System> withOverrides(const System& s, const std::string& overrides, const std::string& where) {
+  const std::shared_ptr<const Json> nominal = nominalDocument(s);
   // The parse, validation and build touch no Python object: other threads of this process (a
   // LocalCluster's event loop) run meanwhile. A campaign's start-up did not get measurably faster
   // for it: the check and the workers' imports are CPU-bound on two cores (docs/benchmarks.md).
@@ -252,8 +258,7 @@ std::shared_ptr<System> withOverrides(const System& s, const std::string& overri
 // the system's model (detail::validateControl), the same messages; no System is built. A campaign
 // whose controller is dispersed checks every run so before the first starts.
 void checkControlOverrides(const System& s, const std::string& overrides, const std::string& where) {
-  if (!s.document) s.document = std::make_shared<const Json>(Json::parse(scenarioToJson(s.scenario)));
-  const std::shared_ptr<const Json> nominal = s.document;
+  const std::shared_ptr<const Json> nominal = nominalDocument(s);
   py::gil_scoped_release release;
   const Json o = backsub::detail::parseDocument(overrides, where + ": overrides");
   Json section = Json::object();

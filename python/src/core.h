@@ -21,9 +21,10 @@ namespace py = pybind11;
 struct System {
   Scenario scenario;
   std::shared_ptr<const Model> model;
-  // The scenario as a JSON document, made by the first with_overrides() of this System (the GIL
-  // held: nothing else writes it; with_overrides reads it through its own shared_ptr copy) and
-  // kept for the next: a campaign derives every run from one base System.
+  // The scenario as a JSON document, made by the first with_overrides() or
+  // check_control_overrides() of this System (nominalDocument in batch.cpp, the GIL held: nothing
+  // else writes it; each reads it through its own shared_ptr copy) and kept for the next: a
+  // campaign derives every run from one base System.
   mutable std::shared_ptr<const nlohmann::json> document;
 
   explicit System(Scenario s) : scenario(std::move(s)), model(std::make_shared<Model>(buildModel(scenario))) {}

@@ -1,7 +1,6 @@
 """Campaigns against a real `dask scheduler` and two `dask worker` processes on 127.0.0.1 (one
 killed midway), and a campaign process killed midway then resumed: both equal the serial run."""
 
-import json
 import os
 import signal
 import socket
