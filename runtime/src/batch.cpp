@@ -136,11 +136,8 @@ class ArraySink : public detail::BatchSink {
     metrics_[instance].start(x, stride, energy);
   }
   void step(std::size_t instance, double t, double h, const double* x, const double* u, std::size_t stride,
-            double energy) override {
-    metrics_[instance].step(t, h, x, u, stride, energy);
-  }
-  void stage(std::size_t instance, int index, double inputPower, double damperPower) override {
-    metrics_[instance].stage(index, inputPower, damperPower);
+            double energy, const double* powers) override {
+    metrics_[instance].step(t, h, x, u, stride, energy, powers);
   }
 
  private:

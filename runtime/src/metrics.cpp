@@ -73,85 +73,105 @@ void checkMetricRequest(const MetricRequest& r, const StateLayout& layout, Eigen
   }
 }
 
+namespace {
+
+// The pointing error in degrees from |sigma_BR|^2: pointingErrorDeg's operations.
+double errorDeg(double squaredNorm) { return 4 * std::atan(std::sqrt(squaredNorm)) * 180 / M_PI; }
+
+}  // namespace
+
 MetricAccumulator::MetricAccumulator(const std::vector<MetricRequest>& requests, const ControlSettings& control,
                                      double duration)
-    : requests_(&requests), control_(&control), duration_(duration), values_(2 * requests.size(), 0.0) {
+    : requests_(&requests), control_(&control), duration_(duration) {
   for (const MetricRequest& r : requests) {
     pointing_ = pointing_ || needsPointing(r.kind);
+    rate_ = rate_ || r.kind == MetricKind::kPeakBodyRate;
     energy_ = energy_ || r.kind == MetricKind::kEnergyBalanceResidual;
+    switch (r.kind) {
+      case MetricKind::kSettlingTime: {
+        // |sigma_BR| at the band is tan(band / 4). Up to 90 degrees the error changes by at least
+        // 0.85 times the relative change of |sigma_BR|, so a margin of 1e-9 either side is far
+        // wider than errorDeg's rounding: outside it the squared norm decides. Wider bands (the
+        // error is at most 180 degrees) compare the error itself at every step.
+        constexpr double kInf = std::numeric_limits<double>::infinity();
+        const double edge = std::tan(r.band * M_PI / 720);
+        settling_.push_back(r.band <= 90 ? Settling{r.band, edge * edge * (1 - 1e-9), edge * edge * (1 + 1e-9), 0.0, false}
+                                         : Settling{r.band, -kInf, kInf, 0.0, false});
+        break;
+      }
+      case MetricKind::kPeakDeflection: deflections_.push_back({r.index, 0.0}); break;
+      case MetricKind::kPeakInput: peakInputs_.push_back({r.index, 0.0}); break;
+      case MetricKind::kRmsInput: rmsInputs_.push_back({r.index, 0.0}); break;
+      default: break;
+    }
   }
   turning_ = control.type == ControlSettings::Kind::kMrpPd && control.omega_RN_N.squaredNorm() > 0;
   fixedReference_ = referenceAttitude(control, 0.0);
 }
 
-void MetricAccumulator::stage(int index, double inputPower, double damperPower) {
-  inputPower_[static_cast<std::size_t>(index)] = inputPower;
-  damperPower_[static_cast<std::size_t>(index)] = damperPower;
+double MetricAccumulator::squaredError(double t, const double* x, std::size_t stride) const {
+  Eigen::Vector3d sigma;
+  for (int j = 0; j < 3; ++j) sigma(j) = x[static_cast<std::size_t>(StateLayout::kAttitude + j) * stride];
+  return mrpDifference<double>(sigma, turning_ ? referenceAttitude(*control_, t) : fixedReference_).squaredNorm();
 }
 
 double MetricAccumulator::pointingError(double t, const double* x, std::size_t stride) const {
-  Eigen::Vector3d sigma;
-  for (int j = 0; j < 3; ++j) sigma(j) = x[static_cast<std::size_t>(StateLayout::kAttitude + j) * stride];
-  return pointingErrorDeg(sigma, turning_ ? referenceAttitude(*control_, t) : fixedReference_);
+  return errorDeg(squaredError(t, x, stride));
 }
 
 void MetricAccumulator::start(const double* x, std::size_t stride, double energy) {
-  std::fill(values_.begin(), values_.end(), 0.0);
+  for (Settling& s : settling_) s = {s.band, s.inside, s.outside, 0.0, false};
+  for (auto* peaks : {&deflections_, &peakInputs_, &rmsInputs_}) {
+    for (Peak& p : *peaks) p.value = 0;
+  }
+  errorSq_ = peakErrorSq_ = peakRateSq_ = 0;
   energy0_ = energy;
   inputWork_ = damperWork_ = residual_ = 0;
   observe(0.0, x, stride);
 }
 
 void MetricAccumulator::observe(double t, const double* x, std::size_t stride) {
-  const std::size_t n = requests_->size();
-  const double error = pointing_ ? pointingError(t, x, stride) : 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const MetricRequest& r = (*requests_)[k];
-    double& v = values_[k];
-    switch (r.kind) {
-      case MetricKind::kFinalPointingError: v = error; break;
-      case MetricKind::kPeakPointingError: v = std::max(v, error); break;
-      case MetricKind::kSettlingTime: {
-        double& outside = values_[n + k];
-        if (error > r.band) {
-          outside = 1;
-        } else if (outside != 0) {  // back inside: where the straight line between the steps crosses
-          v = lastTime_ + (lastError_ - r.band) / (lastError_ - error) * (t - lastTime_);
-          outside = 0;
-        }
-        break;
+  if (pointing_) {
+    const double sq = squaredError(t, x, stride);
+    for (Settling& s : settling_) {
+      if (sq > s.outside || (!(sq < s.inside) && errorDeg(sq) > s.band)) {
+        s.out = true;
+      } else if (s.out) {  // back inside: where the straight line between the steps crosses
+        const double last = errorDeg(errorSq_), error = errorDeg(sq);
+        s.time = lastTime_ + (last - s.band) / (last - error) * (t - lastTime_);
+        s.out = false;
       }
-      case MetricKind::kPeakBodyRate: {
-        double sq = 0;
-        for (int j = 0; j < 3; ++j) {
-          const double w = x[static_cast<std::size_t>(StateLayout::kRate + j) * stride];
-          sq += w * w;
-        }
-        v = std::max(v, std::sqrt(sq) * 180 / M_PI);
-        break;
-      }
-      case MetricKind::kPeakDeflection:
-        v = std::max(v, std::abs(x[static_cast<std::size_t>(r.index) * stride]));
-        break;
-      case MetricKind::kEnergyBalanceResidual: v = residual_; break;
-      default: break;
     }
+    peakErrorSq_ = std::max(peakErrorSq_, sq);
+    errorSq_ = sq;
   }
-  lastError_ = error;
+  if (rate_) {
+    double sq = 0;
+    for (int j = 0; j < 3; ++j) {
+      const double w = x[static_cast<std::size_t>(StateLayout::kRate + j) * stride];
+      sq += w * w;
+    }
+    peakRateSq_ = std::max(peakRateSq_, sq);
+  }
+  for (Peak& p : deflections_) p.value = std::max(p.value, std::abs(x[static_cast<std::size_t>(p.index) * stride]));
   lastTime_ = t;
 }
 
 void MetricAccumulator::step(double t, double h, const double* x, const double* u, std::size_t stride,
-                             double energy) {
-  for (std::size_t k = 0; k < requests_->size(); ++k) {
-    const MetricRequest& r = (*requests_)[k];
-    if (r.kind != MetricKind::kPeakInput && r.kind != MetricKind::kRmsInput) continue;
-    const double held = u[static_cast<std::size_t>(r.index) * stride];
-    values_[k] = r.kind == MetricKind::kPeakInput ? std::max(values_[k], std::abs(held)) : values_[k] + held * held * h;
+                             double energy, const double* powers) {
+  for (Peak& p : peakInputs_) p.value = std::max(p.value, std::abs(u[static_cast<std::size_t>(p.index) * stride]));
+  for (Peak& p : rmsInputs_) {
+    const double held = u[static_cast<std::size_t>(p.index) * stride];
+    p.value += held * held * h;
   }
   if (energy_) {  // the works as the single run's integrator adds them (InputWork::addRk4Step)
-    inputWork_ += InputWork::rk4Work(h, inputPower_);
-    damperWork_ += InputWork::rk4Work(h, damperPower_);
+    std::array<double, 4> input, damper;
+    for (std::size_t s = 0; s < 4; ++s) {
+      input[s] = powers[2 * s * stride];
+      damper[s] = powers[(2 * s + 1) * stride];
+    }
+    inputWork_ += InputWork::rk4Work(h, input);
+    damperWork_ += InputWork::rk4Work(h, damper);
     const double r = std::abs(energy - energy0_ - inputWork_ - damperWork_);
     if (std::isnan(r) || r > residual_) residual_ = r;  // NaN (an energy that overflowed) sticks
   }
@@ -159,18 +179,28 @@ void MetricAccumulator::step(double t, double h, const double* x, const double* 
 }
 
 void MetricAccumulator::finish(const double* saturatedTime, double* values) const {
-  const std::size_t n = requests_->size();
-  for (std::size_t k = 0; k < n; ++k) {
+  auto settling = settling_.begin();
+  auto deflection = deflections_.begin(), peakInput = peakInputs_.begin(), rmsInput = rmsInputs_.begin();
+  for (std::size_t k = 0; k < requests_->size(); ++k) {
     const MetricRequest& r = (*requests_)[k];
+    double& v = values[k];
     switch (r.kind) {
+      case MetricKind::kFinalPointingError: v = errorDeg(errorSq_); break;
+      case MetricKind::kPeakPointingError: v = errorDeg(peakErrorSq_); break;
       case MetricKind::kSettlingTime:
-        values[k] = values_[n + k] != 0 ? std::numeric_limits<double>::infinity() : values_[k];
+        v = settling->out ? std::numeric_limits<double>::infinity() : settling->time;
+        ++settling;
         break;
-      case MetricKind::kRmsInput: values[k] = duration_ > 0 ? std::sqrt(values_[k] / duration_) : 0.0; break;
-      case MetricKind::kSaturatedTime:
-        values[k] = saturatedTime ? saturatedTime[static_cast<std::size_t>(r.index)] : 0.0;
+      case MetricKind::kPeakBodyRate: v = std::sqrt(peakRateSq_) * 180 / M_PI; break;
+      case MetricKind::kPeakInput: v = (peakInput++)->value; break;
+      case MetricKind::kRmsInput: {
+        const double integral = (rmsInput++)->value;
+        v = duration_ > 0 ? std::sqrt(integral / duration_) : 0.0;
         break;
-      default: values[k] = values_[k]; break;
+      }
+      case MetricKind::kSaturatedTime: v = saturatedTime ? saturatedTime[static_cast<std::size_t>(r.index)] : 0.0; break;
+      case MetricKind::kPeakDeflection: v = (deflection++)->value; break;
+      case MetricKind::kEnergyBalanceResidual: v = residual_; break;
     }
   }
 }

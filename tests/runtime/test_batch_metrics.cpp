@@ -1,8 +1,9 @@
 // Requirement metrics of the batch rollout against hand computations: a rigid hub turning about
 // a principal axis under linear feedback (an overdamped second-order system whose settling time,
 // peak rate and input history follow from its two real eigenvalues), a rate damper that
-// saturates for a number of samples known in advance, every effector coordinate's peak against
-// the full-rate history of the single run, and the energy balance residual against the single
+// saturates for a number of samples known in advance, every effector coordinate's peak and an
+// underdamped slew's settling times and peak error against the full-rate history of the single
+// run, and the energy balance residual against the single
 // closed-loop run's E - E0 - input work - damper work at every step (and RK4's order in dt).
 #include <gtest/gtest.h>
 
@@ -13,8 +14,10 @@
 #include <backsub/integrators.h>
 #include <backsub/metrics.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -176,6 +179,63 @@ TEST(BatchMetrics, PeaksAreOverEveryStepNotTheOutputs) {
     missedByOutputs += outputsOnly[k] < 0.99 * peak[k];
   }
   EXPECT_GT(missedByOutputs, 0);
+}
+
+// An underdamped slew crosses each band several times: the settling time (the line between the
+// steps around the last exit), the peak and the final error are those of the single run's error
+// at every step, pointingErrorDeg of each state, for bands wide and narrow (one the error never
+// leaves, one it is outside of at the end).
+TEST(BatchMetrics, SettlingAndPointingPeaksAreThoseOfTheErrorAtEveryStep) {
+  const double theta0 = 1.0 * kDeg, T = 60, dt = 0.01;
+  const Model hub = rigidHub();
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(hub.layout().size());
+  x0(StateLayout::kAttitude + 2) = std::tan(theta0 / 4);
+  x0(StateLayout::kRate + 2) = 0.02;  // the peak error comes after t = 0
+  const ControlSettings feedback = zAxisFeedback(8, 2, dt);  // damping ratio 0.13: ringing
+  const std::vector<double> bands{0.05, 0.3, 0.31, 0.7, 1.0, 5.0};
+  std::vector<MetricRequest> requests{{MetricKind::kFinalPointingError}, {MetricKind::kPeakPointingError}};
+  for (double band : bands) requests.push_back({MetricKind::kSettlingTime, -1, band});
+  BatchModel batch;
+  batch.add(hub, x0, feedback);
+  BatchSettings s;
+  s.simulation.integrator.dt = dt;
+  s.simulation.duration = T;
+  s.simulation.outputEvery = 1000;
+  const std::vector<double> v = rollout(batch, s, requests);
+
+  const ScenarioControl control = makeControl(feedback, hub);
+  Evaluator f(hub);
+  IntegratorSettings rk4;
+  rk4.dt = dt;
+  std::vector<double> times, errors;
+  Eigen::VectorXd x = x0;
+  integrate(f, rk4, T, 1, &x, [&](double t, const Eigen::VectorXd& xs) {
+    times.push_back(t);
+    errors.push_back(pointingErrorDeg(xs.segment<3>(StateLayout::kAttitude), Eigen::Vector3d::Zero()));
+    return true;
+  }, control.loop);
+  ASSERT_EQ(times.size(), 6001u);
+  EXPECT_NEAR(v[0], errors.back(), 1e-12 * errors.back());
+  const double peak = *std::max_element(errors.begin(), errors.end());
+  EXPECT_GT(peak, 1.05 * errors.front());
+  EXPECT_NEAR(v[1], peak, 1e-12 * peak);
+  int crossings = 0;
+  for (std::size_t b = 0; b < bands.size(); ++b) {
+    double settling = 0;
+    for (std::size_t i = 1; i < errors.size(); ++i) {
+      const double e0 = errors[i - 1], e1 = errors[i], band = bands[b];
+      if (e0 > band && e1 <= band) settling = times[i - 1] + (e0 - band) / (e0 - e1) * (times[i] - times[i - 1]);
+      crossings += e0 > band && e1 <= band;
+    }
+    if (errors.back() > bands[b]) {
+      EXPECT_EQ(v[2 + b], std::numeric_limits<double>::infinity()) << "band " << bands[b];
+    } else {
+      EXPECT_NEAR(v[2 + b], settling, 1e-9) << "band " << bands[b];
+    }
+  }
+  EXPECT_GT(crossings, 8);
+  EXPECT_GT(errors.back(), bands.front());   // outside 0.05 deg at the end: +inf
+  EXPECT_EQ(v[2 + bands.size() - 1], 0.0);    // never leaves 5 deg
 }
 
 TEST(BatchMetrics, RequestsThatDoNotFitTheModelAreRefused) {

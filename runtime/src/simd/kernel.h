@@ -26,15 +26,13 @@ class BatchSink {
   virtual void finish(std::size_t instance, const double* x, std::size_t stride,
                       std::int64_t failedStep) = 0;
   // With BatchJob::stepwise: the initial state, then every step's (of size h, ending at t, u
-  // the inputs held over it) of every instance still alive, each with its total energy (with
-  // BatchJob::stages; 0 otherwise).
+  // the inputs held over it) of every instance still alive. With BatchJob::stages, each with its
+  // total energy and, in `powers`, the inputs' and the dampers' power at the step's four RK4
+  // stages (the energy balance, computed in the lanes: detail/energy_balance.h): stage s's at
+  // powers[2 s stride] and powers[(2 s + 1) stride]; energy 0 and powers unread otherwise.
   virtual void start(std::size_t instance, const double* x, std::size_t stride, double energy) = 0;
   virtual void step(std::size_t instance, double t, double h, const double* x, const double* u,
-                    std::size_t stride, double energy) = 0;
-  // With BatchJob::stages: at each RK4 stage (0..3) of every step, before step(), the inputs' and
-  // the dampers' power at the stage's state, of every instance still alive (the energy balance,
-  // computed in the lanes: detail/energy_balance.h).
-  virtual void stage(std::size_t instance, int index, double inputPower, double damperPower) = 0;
+                    std::size_t stride, double energy, const double* powers) = 0;
 };
 
 // The instances' controllers, on the generic side (batch.cpp: they are the scalar controllers
@@ -60,7 +58,7 @@ struct BatchJob {
   BatchSink* sink = nullptr;
   BatchControl* control = nullptr;  // null: every instance open loop
   bool stepwise = false;            // call sink->start and sink->step (the metrics)
-  bool stages = false;              // and sink->stage, and the energies (with stepwise)
+  bool stages = false;              // and hand sink->step the energies and stage powers (with stepwise)
   bool drifts = false;              // hand sink->output each output's total energy and H_N
   std::atomic<std::size_t>* nextGroup = nullptr;  // lane groups are taken in this order
   std::atomic<bool>* stopped = nullptr;

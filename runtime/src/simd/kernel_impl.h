@@ -142,22 +142,21 @@ void runGroup(const BatchJob& job, unsigned worker, std::size_t first) {
     }
   };
   // The energy balance's terms (job.stages), in the lanes: the loads' powers at every stage (ws's
-  // parameters hold u's actuator entries after the derivative call) and the energy after every step.
-  std::array<double, W> energy{}, inputPower, damperPower;
+  // parameters hold u's actuator entries after the derivative call), the input's of stage s at
+  // [2 s W], the dampers' at [(2 s + 1) W], and the energy after every step.
+  std::array<double, W> energy{};
+  std::array<double, 8 * W> powers{};
   const auto energies = [&] {
     if (job.stages) totalEnergy(model, x).store_unaligned(energy.data());
   };
-  int stage = 0;
+  std::size_t stage = 0;
   const auto f = [&](const V& in, V* out) {
     derivatives(model, ws, in, u, out);
     if (!job.stages) return;
     B input, damper;
     loadPowers(model, ws.inputs, in, u, &input, &damper);
-    input.store_unaligned(inputPower.data());
-    damper.store_unaligned(damperPower.data());
-    for (std::size_t l = 0; l < count; ++l) {
-      if (failedStep[l] == 0) job.sink->stage(first + l, stage, inputPower[l], damperPower[l]);
-    }
+    input.store_unaligned(powers.data() + 2 * stage * W);
+    damper.store_unaligned(powers.data() + (2 * stage + 1) * W);
     ++stage;
   };
 
@@ -195,7 +194,9 @@ void runGroup(const BatchJob& job, unsigned worker, std::size_t first) {
     if (job.stepwise) {  // before the sample at t: u is what was held over the step
       energies();
       for (std::size_t l = 0; l < count; ++l) {
-        if (failedStep[l] == 0) job.sink->step(first + l, t, h, laneStates() + l, inputLanes.data() + l, W, energy[l]);
+        if (failedStep[l] == 0) {
+          job.sink->step(first + l, t, h, laneStates() + l, inputLanes.data() + l, W, energy[l], powers.data() + l);
+        }
       }
     }
     if (controlled) sampleDue(i, t);
