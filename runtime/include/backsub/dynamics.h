@@ -166,6 +166,7 @@ void forEachBodyState(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x, F
   model.forEachStore([&](const auto& s) {
     using Type = typename std::decay_t<decltype(s)>::Type;
     constexpr int N = Type::kNumCoords;
+    if (s.params.empty()) return;  // before the offsets: most of the generated types are absent
     for (std::size_t i = 0; i < s.params.size(); ++i) {
       const Eigen::Index offset = model.layout().coordinates(std::decay_t<decltype(s)>::kBlock, i);
       const typename Type::Coords q = x.template segment<N>(offset);
