@@ -244,7 +244,11 @@ Eigen::Vector3d referenceAttitude(const ControlSettings& c, double t) {
 }
 
 double pointingErrorDeg(const Eigen::Vector3d& sigma_BN, const Eigen::Vector3d& sigma_RN) {
-  return 4 * std::atan(mrpDifference<double>(sigma_BN, sigma_RN).norm()) * 180 / M_PI;
+  return pointingErrorDegFromSquared(mrpDifference<double>(sigma_BN, sigma_RN).squaredNorm());
+}
+
+double pointingErrorDegFromSquared(double squaredNorm_BR) {
+  return 4 * std::atan(std::sqrt(squaredNorm_BR)) * 180 / M_PI;
 }
 
 Eigen::Vector3d MrpPd::torque(double t, const Eigen::VectorXd& x) const {

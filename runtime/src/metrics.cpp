@@ -73,13 +73,6 @@ void checkMetricRequest(const MetricRequest& r, const StateLayout& layout, Eigen
   }
 }
 
-namespace {
-
-// The pointing error in degrees from |sigma_BR|^2: pointingErrorDeg's operations.
-double errorDeg(double squaredNorm) { return 4 * std::atan(std::sqrt(squaredNorm)) * 180 / M_PI; }
-
-}  // namespace
-
 MetricAccumulator::MetricAccumulator(const std::vector<MetricRequest>& requests, const ControlSettings& control,
                                      double duration)
     : requests_(&requests), control_(&control), duration_(duration) {
@@ -91,8 +84,8 @@ MetricAccumulator::MetricAccumulator(const std::vector<MetricRequest>& requests,
       case MetricKind::kSettlingTime: {
         // |sigma_BR| at the band is tan(band / 4). Up to 90 degrees the error changes by at least
         // 0.85 times the relative change of |sigma_BR|, so a margin of 1e-9 either side is far
-        // wider than errorDeg's rounding: outside it the squared norm decides. Wider bands (the
-        // error is at most 180 degrees) compare the error itself at every step.
+        // wider than the conversion's rounding: outside it the squared norm decides. Wider bands
+        // (the error is at most 180 degrees) compare the error itself at every step.
         constexpr double kInf = std::numeric_limits<double>::infinity();
         const double edge = std::tan(r.band * M_PI / 720);
         settling_.push_back(r.band <= 90 ? Settling{r.band, edge * edge * (1 - 1e-9), edge * edge * (1 + 1e-9), 0.0, false}
@@ -116,11 +109,14 @@ double MetricAccumulator::squaredError(double t, const double* x, std::size_t st
 }
 
 double MetricAccumulator::pointingError(double t, const double* x, std::size_t stride) const {
-  return errorDeg(squaredError(t, x, stride));
+  return pointingErrorDegFromSquared(squaredError(t, x, stride));
 }
 
 void MetricAccumulator::start(const double* x, std::size_t stride, double energy) {
-  for (Settling& s : settling_) s = {s.band, s.inside, s.outside, 0.0, false};
+  for (Settling& s : settling_) {
+    s.time = 0;
+    s.out = false;
+  }
   for (auto* peaks : {&deflections_, &peakInputs_, &rmsInputs_}) {
     for (Peak& p : *peaks) p.value = 0;
   }
@@ -134,10 +130,10 @@ void MetricAccumulator::observe(double t, const double* x, std::size_t stride) {
   if (pointing_) {
     const double sq = squaredError(t, x, stride);
     for (Settling& s : settling_) {
-      if (sq > s.outside || (!(sq < s.inside) && errorDeg(sq) > s.band)) {
+      if (sq > s.outside || (!(sq < s.inside) && pointingErrorDegFromSquared(sq) > s.band)) {
         s.out = true;
       } else if (s.out) {  // back inside: where the straight line between the steps crosses
-        const double last = errorDeg(errorSq_), error = errorDeg(sq);
+        const double last = pointingErrorDegFromSquared(errorSq_), error = pointingErrorDegFromSquared(sq);
         s.time = lastTime_ + (last - s.band) / (last - error) * (t - lastTime_);
         s.out = false;
       }
@@ -185,8 +181,8 @@ void MetricAccumulator::finish(const double* saturatedTime, double* values) cons
     const MetricRequest& r = (*requests_)[k];
     double& v = values[k];
     switch (r.kind) {
-      case MetricKind::kFinalPointingError: v = errorDeg(errorSq_); break;
-      case MetricKind::kPeakPointingError: v = errorDeg(peakErrorSq_); break;
+      case MetricKind::kFinalPointingError: v = pointingErrorDegFromSquared(errorSq_); break;
+      case MetricKind::kPeakPointingError: v = pointingErrorDegFromSquared(peakErrorSq_); break;
       case MetricKind::kSettlingTime:
         v = settling->out ? std::numeric_limits<double>::infinity() : settling->time;
         ++settling;

@@ -227,6 +227,8 @@ Eigen::Vector3d referenceAttitude(const ControlSettings& control, double t);
 // The pointing error: the angle of the rotation from R to B, degrees (4 atan |sigma_BR|, the
 // short way: 0 to 180).
 double pointingErrorDeg(const Eigen::Vector3d& sigma_BN, const Eigen::Vector3d& sigma_RN);
+// The same from |sigma_BR|^2 (the metrics keep the squared norm and convert it once).
+double pointingErrorDegFromSquared(double squaredNorm_BR);
 
 struct LinearModel;
 // The closed loop's state matrix A - B[:, inputs] K D about lin.x, D = d(x - x_ref)/dx over the

@@ -6,7 +6,6 @@
 // same way (handing step() the loads' powers at its RK4 stages for the energy balance).
 
 #include <Eigen/Core>
-#include <array>
 #include <limits>
 #include <memory>
 #include <string>
