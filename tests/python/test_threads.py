@@ -60,11 +60,16 @@ def test_the_main_thread_runs_python_while_a_simulation_runs():
 def test_a_builtin_controller_runs_without_the_gil():
     """While the main thread holds the GIL without a break (a sum over a range is one C loop),
     a closed loop with backsub.MrpPd runs to its end; the same loop with a Python callback waits
-    for the GIL at its first sample, so it ends only after the sum (the check can fail). Found the
+    for the GIL at its next sample, so it ends only after the sum (the check can fail). Found the
     signal check of every run taking the GIL off the main thread too."""
     sc = backsub.load(DEFAULT)
     law = backsub.MrpPd(50.0, 300.0, sigma_RN=(0.0, 0.0, 0.1))
-    callback = lambda t, x: sc.default_inputs()  # noqa: E731  (the GIL at every sample)
+    sampled = threading.Event()
+
+    def callback(t, x):          # holds the GIL at every sample
+        sampled.set()
+        return sc.default_inputs()
+
     # The sum's end is not measured after it returns: the main thread can wait there for the GIL
     # that the callback loop then takes and gives at every sample, until that loop has ended (it
     # did under ctest -j2). The middle of the sum, from a tenth of it timed first, is surely
@@ -72,25 +77,30 @@ def test_a_builtin_controller_runs_without_the_gil():
     t0 = time.monotonic()
     sum(range(40_000_000))
     middle = 10 * (time.monotonic() - t0) / 2
-    ends = {}
+    runs, held_from = {}, {}
     for name, controller in (("builtin", law), ("callback", callback)):
         started = threading.Event()
 
         def run():
             started.set()
-            r = sc.simulate(duration=300.0, output_every=10000, control_period=0.1, controller=controller)
-            ends[name] = r.wall_interval[1]
+            # ~0.25 s alone: it must outlast the wait below (a 0.05 s run once ended inside it, in CI)
+            r = sc.simulate(duration=1500.0, output_every=10000, control_period=0.1, controller=controller)
+            runs[name] = r.wall_interval
 
         worker = threading.Thread(target=run)
         worker.start()
         started.wait()
-        time.sleep(0.05)         # the worker is inside simulate (a fraction of a second), past its GIL release
-        held_from = time.monotonic()
+        if controller is callback:
+            sampled.wait()       # the loop is at its first sample of 15000
+        else:
+            time.sleep(0.05)     # the worker is inside simulate, past its GIL release
+        held_from[name] = time.monotonic()
         sum(range(400_000_000))  # seconds of one C loop with the GIL held
         worker.join()
-        ends[name + "_held"] = held_from + middle
-    assert ends["builtin"] < ends["builtin_held"], ends
-    assert ends["callback"] > ends["callback_held"], ends
+    (b0, b1), (_, c1) = runs["builtin"], runs["callback"]
+    # The built-in loop was running without the GIL when the sum took it, and ended inside the sum.
+    assert b0 < held_from["builtin"] < b1 < held_from["builtin"] + middle, (runs, held_from, middle)
+    assert c1 > held_from["callback"] + middle, (runs, held_from, middle)
 
 
 def _interrupt(script):
