@@ -21,7 +21,7 @@ def test_two_simulations_on_two_threads_overlap_in_time():
 
     def run(i):
         barrier.wait()
-        results[i] = sc.simulate(duration=200.0, output_every=100)  # ~0.1 s alone
+        results[i] = sc.simulate(duration=1000.0, output_every=500)  # ~0.16 s alone
 
     threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
     for t in threads:
@@ -41,7 +41,7 @@ def test_the_main_thread_runs_python_while_a_simulation_runs():
     ticks_during = []
 
     def run():
-        r = sc.simulate(duration=300.0, output_every=1000)
+        r = sc.simulate(duration=1500.0, output_every=5000)  # ~0.25 s alone: many 1 ms ticks, even under load
         ticks_during.append(r.wall_interval)
         done.set()
 
