@@ -167,8 +167,12 @@ void forEachBodyState(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x, F
     using Type = typename std::decay_t<decltype(s)>::Type;
     constexpr int N = Type::kNumCoords;
     if (s.params.empty()) return;  // before the offsets: most of the generated types are absent
-    for (std::size_t i = 0; i < s.params.size(); ++i) {
-      const Eigen::Index offset = model.layout().coordinates(std::decay_t<decltype(s)>::kBlock, i);
+    // The count and the first offset read once: f's stores could alias the layout's and the
+    // list's memory as far as the compiler knows, so it read both again for every body.
+    const std::size_t count = s.params.size();
+    const Eigen::Index first = model.layout().coordinates(std::decay_t<decltype(s)>::kBlock, 0);
+    for (std::size_t i = 0; i < count; ++i) {
+      const Eigen::Index offset = first + 2 * N * static_cast<Eigen::Index>(i);
       const typename Type::Coords q = x.template segment<N>(offset);
       const typename Type::Coords qDot = x.template segment<N>(offset + N);
       f(s, i, q, qDot);
