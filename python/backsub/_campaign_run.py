@@ -211,15 +211,15 @@ class Store:
             raise InputError(f"--out: {root} is in use by another campaign (wait for it, or choose "
                              "another directory)") from None
         try:
-            self._open(campaign)
+            self._open()
         except BaseException:
             # Not left to the garbage collector: a traceback kept (pytest's, an interactive
             # session's last one) holds this Store, and the folder stayed "in use" for the next.
             self._lock.close()
             raise
 
-    def _open(self, campaign):
-        root = self.root
+    def _open(self):
+        root, campaign = self.root, self.c
         self._sweep()
         self.written = {}  # the pieces this Store wrote, by file name: open_results need not read them back
         path = os.path.join(root, MANIFEST)

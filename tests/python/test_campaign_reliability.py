@@ -261,16 +261,16 @@ def test_a_malformed_journal_line_is_refused_naming_it(finished):
     one_line_error(campaign(path, ref, "--workers", "0"), 2, "manifest.log: line 2: file:", "not a piece")
 
 
-def test_a_refused_folder_is_unlocked_for_the_next_campaign(finished, tmp_path):
+def test_a_refused_folder_is_unlocked_for_the_next_campaign(finished):
     from backsub._campaign_run import Store
     from backsub.campaign import Campaign
     path, ref, _ = finished
-    # Its traceback kept, as an interactive session keeps the last one (sys.last_traceback).
-    with pytest.raises(ValueError, match="holds the results of another campaign") as refused:
+    # `refused` keeps the traceback (and the Store in it) alive to the end, as an interactive
+    # session keeps its last one (sys.last_traceback).
+    with pytest.raises(ValueError, match="holds the results of another campaign") as refused:  # noqa: F841
         Store(str(ref), Campaign(doc(runs=3), "c.json"))
     p = campaign(path, ref, "--workers", "0")
     assert p.returncode == 0, p.stderr  # not "in use by another campaign"
-    assert refused.tb is not None
 
 
 def test_two_campaigns_cannot_share_a_folder(finished):
