@@ -81,7 +81,7 @@ std::vector<CoordinateSlot> StateLayout::coordinateSlots() const {
   for (const Block& b : blocks_) {
     for (std::size_t i = 0; i < b.count; ++i) {
       for (int c = 0; c < b.numCoords; ++c) {
-        const Eigen::Index offset = b.state + 2 * b.numCoords * static_cast<Eigen::Index>(i) + c;
+        const Eigen::Index offset = b.state + effectorStride(b.numCoords) * static_cast<Eigen::Index>(i) + c;
         const Eigen::Index coordinate = b.coordinate + b.numCoords * static_cast<Eigen::Index>(i) + c;
         out.push_back(CoordinateSlot{b.listName, i, b.coordNames[c], offset, offset + b.numCoords,
                                      kHubAccelerations + coordinate});

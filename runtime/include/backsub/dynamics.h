@@ -172,7 +172,7 @@ void forEachBodyState(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x, F
     const std::size_t count = s.params.size();
     const Eigen::Index first = model.layout().coordinates(std::decay_t<decltype(s)>::kBlock, 0);
     for (std::size_t i = 0; i < count; ++i) {
-      const Eigen::Index offset = first + 2 * N * static_cast<Eigen::Index>(i);
+      const Eigen::Index offset = first + StateLayout::effectorStride(N) * static_cast<Eigen::Index>(i);
       const typename Type::Coords q = x.template segment<N>(offset);
       const typename Type::Coords qDot = x.template segment<N>(offset + N);
       f(s, i, q, qDot);

@@ -67,6 +67,10 @@ class StateLayout {
   static constexpr Eigen::Index kAngularAcceleration = 3;  // omegaDot_BN_B
   static constexpr Eigen::Index kHubAccelerations = 6;
 
+  // The state entries of one effector of `numCoords` coordinates: its coordinates, then their
+  // rates; a type's effectors follow one another at this stride.
+  static constexpr Eigen::Index effectorStride(int numCoords) { return 2 * numCoords; }
+
   // The effectors of one type: `count` effectors of `numCoords` coordinates each.
   struct Block {
     const char* listName = "";
@@ -96,7 +100,7 @@ class StateLayout {
   }
   Eigen::Index coordinates(int block, std::size_t index) const {
     const Block& b = blocks_[static_cast<std::size_t>(block)];
-    return b.state + 2 * b.numCoords * static_cast<Eigen::Index>(index);
+    return b.state + effectorStride(b.numCoords) * static_cast<Eigen::Index>(index);
   }
   template <template <typename> class T>
   Eigen::Index coordinates(EffectorTag<T>, std::size_t index) const {

@@ -51,12 +51,13 @@ B fromLanes(const double* x, const std::ptrdiff_t* at) {
 }
 
 // The coordinates and rates of effectors first.. of a type whose state starts at x: effector i's
-// N coordinates at x[2 N i], its rates just after them. Lanes from `live` on are effector first's,
-// as its group's padding is (lane_storage.h).
+// N coordinates at x[S i] (S = StateLayout::effectorStride(N)), its rates just after them. Lanes
+// from `live` on are effector first's, as its group's padding is (lane_storage.h).
 template <class B, int N, class Coords>
 [[gnu::always_inline]] inline void loadCoordinates(const double* x, std::size_t first, std::size_t live, Coords* q, Coords* qDot) {
   constexpr std::size_t W = B::size;
-  const double* at0 = x + 2 * N * static_cast<std::ptrdiff_t>(first);
+  constexpr std::ptrdiff_t S = StateLayout::effectorStride(N);
+  const double* at0 = x + S * static_cast<std::ptrdiff_t>(first);
   if constexpr (N == 1) {
     if (live == W) {  // [q0 r0 q1 r1 ..]: whole registers, deinterleaved
       if constexpr (W == 4) {
@@ -72,7 +73,7 @@ template <class B, int N, class Coords>
     }
   }
   std::array<std::ptrdiff_t, W> at;
-  for (std::size_t l = 0; l < W; ++l) at[l] = 2 * N * static_cast<std::ptrdiff_t>(l < live ? l : 0);
+  for (std::size_t l = 0; l < W; ++l) at[l] = S * static_cast<std::ptrdiff_t>(l < live ? l : 0);
   for (int c = 0; c < N; ++c) {
     (*q)(c) = fromLanes<B>(at0 + c, at.data());
     (*qDot)(c) = fromLanes<B>(at0 + N + c, at.data());

@@ -124,6 +124,7 @@ void stateDerivative(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
   // accelerations one of their qDDot columns: per effector, qDot then qDDot into its column.
   model.forEachStore([&](const auto& s) {
     constexpr int N = std::decay_t<decltype(s)>::kN;
+    constexpr std::size_t S = static_cast<std::size_t>(StateLayout::effectorStride(N));
     if constexpr (N > 0) {
       const std::size_t count = s.params.size();
       if (count == 0) return;
@@ -135,14 +136,14 @@ void stateDerivative(const ModelTpl<Scalar>& model, const VectorX<Scalar>& x,
       for (std::size_t j = 0; j < count; ++j) {
         // Both read before either is written (x and acc must not alias xDot), so that the pair of
         // a one-coordinate effector's entries is one store.
-        std::array<Scalar, 2 * N> column;
+        std::array<Scalar, S> column;
 #pragma GCC unroll 8
         for (int k = 0; k < N; ++k) {
-          column[static_cast<std::size_t>(k)] = rate[2 * N * j + static_cast<std::size_t>(k)];
+          column[static_cast<std::size_t>(k)] = rate[S * j + static_cast<std::size_t>(k)];
           column[static_cast<std::size_t>(N + k)] = qDDot[N * j + static_cast<std::size_t>(k)];
         }
 #pragma GCC unroll 16
-        for (int k = 0; k < 2 * N; ++k) out[2 * N * j + static_cast<std::size_t>(k)] = column[static_cast<std::size_t>(k)];
+        for (std::size_t k = 0; k < S; ++k) out[S * j + k] = column[k];
       }
     }
   });
